@@ -1,0 +1,21 @@
+add_library(crisp_core
+  src/model/model.cpp
+  src/model/data.cpp
+  src/model/urdf_loader.cpp
+  src/model/inertia_checks.cpp
+  src/algorithms/lie.cpp
+  src/algorithms/forward_kinematics.cpp
+  src/algorithms/jacobian.cpp
+  src/algorithms/rnea.cpp
+  src/algorithms/gravity.cpp
+  src/algorithms/coriolis.cpp
+  src/algorithms/crba.cpp
+  src/algorithms/forward_dynamics.cpp
+)
+add_library(crisp::core ALIAS crisp_core)
+target_include_directories(crisp_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(crisp_core PUBLIC Eigen3::Eigen PRIVATE ${urdfdom_LIBRARIES} PkgConfig::TINYXML)
+target_compile_options(crisp_core PRIVATE $<$<CONFIG:Release>:-O3>)
+set_target_properties(crisp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

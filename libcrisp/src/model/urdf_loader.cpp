@@ -1,0 +1,303 @@
+#include "crisp/model/urdf_loader.hpp"
+
+#include <tinyxml.h>
+
+#include <cerrno>
+#include <cmath>
+#include <console_bridge/console.h>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <urdf_parser/urdf_parser.h>
+
+#include "inertia_checks.hpp"
+
+namespace crisp {
+namespace {
+
+// Collects urdfdom's console messages so the reason reaches the user's error.
+class CapturedConsole : public console_bridge::OutputHandler {
+ public:
+  CapturedConsole() { console_bridge::useOutputHandler(this); }
+  ~CapturedConsole() override { console_bridge::restorePreviousOutputHandler(); }
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
+      errors_ += (errors_.empty() ? "" : "; ") + text;
+    }
+  }
+  const std::string& errors() const { return errors_; }
+
+ private:
+  std::string errors_;
+};
+
+// Line of each <link> and <joint> element, for messages that point into the file.
+struct SourceLines {
+  std::map<std::string, int> links;
+  std::map<std::string, int> joints;
+};
+
+class Builder {
+ public:
+  Builder(std::string source, SourceLines lines, const urdf::ModelInterface& urdf)
+      : source_(std::move(source)), lines_(std::move(lines)), urdf_(urdf) {}
+
+  Model build(const std::string& base_name, const std::string& ee_name);
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const {
+    throw ModelError(source_ + ": " + what);
+  }
+  // "file:line: link 'name'" (the line when the element was found).
+  std::string where(const char* kind, const std::map<std::string, int>& rows,
+                    const std::string& name) const {
+    std::string out = source_;
+    if (auto it = rows.find(name); it != rows.end()) out.append(":").append(std::to_string(it->second));
+    out.append(": ").append(kind).append(" '").append(name).append("'");
+    return out;
+  }
+  std::string linkWhere(const std::string& link) const { return where("link", lines_.links, link); }
+  std::string jointWhere(const std::string& joint) const {
+    return where("joint", lines_.joints, joint);
+  }
+  urdf::LinkConstSharedPtr requireLink(const std::string& name, const char* role) const;
+  void visit(const urdf::Link& link, int owner, const Transform& link_in_owner, bool on_chain,
+             bool behind_moving_joint);
+  void addInertia(const urdf::Link& link, int owner, const Transform& link_in_owner,
+                  bool moved_directly);
+  void addJoint(const urdf::Joint& joint, const Transform& placement);
+
+  std::string source_;
+  SourceLines lines_;
+  const urdf::ModelInterface& urdf_;
+  std::set<std::string> chain_links_;
+  Model model_;
+};
+
+Transform toTransform(const urdf::Pose& pose) {
+  const Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y,
+                             pose.rotation.z);
+  return {q.normalized().toRotationMatrix(),
+          Vector3d(pose.position.x, pose.position.y, pose.position.z)};
+}
+
+// Rotation taking +z onto the unit axis, so every joint moves about its local z.
+Matrix3d alignZWith(const Vector3d& axis) {
+  return Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), axis).toRotationMatrix();
+}
+
+bool isMoving(int type) {
+  return type == urdf::Joint::REVOLUTE || type == urdf::Joint::CONTINUOUS ||
+         type == urdf::Joint::PRISMATIC;
+}
+
+const char* typeName(int type) {
+  switch (type) {
+    case urdf::Joint::FLOATING: return "floating";
+    case urdf::Joint::PLANAR: return "planar";
+    default: return "unknown";
+  }
+}
+
+urdf::LinkConstSharedPtr Builder::requireLink(const std::string& name, const char* role) const {
+  urdf::LinkConstSharedPtr link = urdf_.getLink(name);
+  if (link) return link;
+  std::vector<urdf::LinkSharedPtr> links;
+  urdf_.getLinks(links);
+  std::string known;
+  for (const auto& l : links) known += (known.empty() ? "" : ", ") + l->name;
+  fail(std::string("unknown ") + role + " frame '" + name + "'; the URDF's links are: " + known);
+}
+
+Model Builder::build(const std::string& base_name, const std::string& ee_name) {
+  const urdf::LinkConstSharedPtr root = urdf_.getRoot();
+  if (!root) fail("the URDF has no root link");
+  const urdf::LinkConstSharedPtr base = base_name.empty() ? root : requireLink(base_name, "base");
+  const urdf::LinkConstSharedPtr ee = requireLink(ee_name, "end-effector");
+
+  // Walk up from the end effector: the chain must reach the base.
+  for (urdf::LinkConstSharedPtr link = ee;; link = link->getParent()) {
+    chain_links_.insert(link->name);
+    if (link == base) break;
+    if (!link->getParent()) {
+      fail("end-effector frame '" + ee_name + "' is not below base frame '" + base->name +
+           "': no chain of joints leads from the base to it");
+    }
+  }
+
+  model_.name = urdf_.getName();
+  model_.source = source_;
+  model_.base_frame = base->name;
+  model_.end_effector_frame = ee_name;
+  visit(*base, -1, Transform::identity(), true, false);
+
+  for (int i = 0; i < model_.dof(); ++i) {
+    const Joint& joint = model_.joints[i];
+    if (!(joint.body.mass > 0.0)) {
+      fail("joint '" + joint.name + "' moves no mass (link '" + joint.child_link +
+           "' and its fixed children have no inertia); every moving joint needs a body");
+    }
+  }
+  if (model_.dof() > kMaxDof) {
+    fail("the chain from '" + base->name + "' to '" + ee_name + "' has " +
+         std::to_string(model_.dof()) + " moving joints; crisp supports at most " +
+         std::to_string(kMaxDof));
+  }
+  model_.end_effector = model_.frameIndex(ee_name);
+  return std::move(model_);
+}
+
+void Builder::visit(const urdf::Link& link, int owner, const Transform& link_in_owner,
+                    bool on_chain, bool behind_moving_joint) {
+  model_.frames.push_back({link.name, owner, link_in_owner});
+  addInertia(link, owner, link_in_owner, behind_moving_joint);
+  for (const urdf::JointSharedPtr& joint : link.child_joints) {
+    const urdf::LinkConstSharedPtr child = urdf_.getLink(joint->child_link_name);
+    if (!child) fail(jointWhere(joint->name) + ": child link missing");
+    const bool child_on_chain = on_chain && chain_links_.count(child->name) > 0;
+    const Transform origin = link_in_owner * toTransform(joint->parent_to_joint_origin_transform);
+    if (joint->type == urdf::Joint::FLOATING || joint->type == urdf::Joint::PLANAR) {
+      fail(jointWhere(joint->name) + ": " + typeName(joint->type) +
+           " joints are not supported (crisp models fixed-base serial arms)");
+    }
+    if (isMoving(joint->type) && child_on_chain) {
+      Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
+      if (!(axis.norm() > 1e-9)) fail(jointWhere(joint->name) + ": axis must be non-zero");
+      axis.normalize();
+      const Matrix3d align = alignZWith(axis);
+      addJoint(*joint, origin * Transform{align, Vector3d::Zero()});
+      visit(*child, model_.dof() - 1, Transform{align.transpose(), Vector3d::Zero()}, true, true);
+    } else {
+      // Fixed joints merge into the body they hang on; movable joints off the chain
+      // (grippers, a second branch) are held at zero and merged the same way.
+      if (isMoving(joint->type)) model_.locked_joints.push_back(joint->name);
+      visit(*child, owner, origin, child_on_chain, false);
+    }
+  }
+}
+
+void Builder::addJoint(const urdf::Joint& joint, const Transform& placement) {
+  Joint out;
+  out.name = joint.name;
+  out.child_link = joint.child_link_name;
+  out.type = joint.type == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
+  out.placement = placement;
+  if (joint.type == urdf::Joint::CONTINUOUS) {
+    out.limits.continuous = true;
+  } else if (joint.limits) {
+    out.limits.lower = joint.limits->lower;
+    out.limits.upper = joint.limits->upper;
+    if (!(out.limits.lower <= out.limits.upper)) {
+      std::ostringstream msg;
+      msg << jointWhere(joint.name) << ": limit lower (" << out.limits.lower
+          << ") must not exceed upper (" << out.limits.upper << ")";
+      throw ModelError(msg.str());
+    }
+  }
+  if (joint.limits) {
+    out.limits.velocity = joint.limits->velocity;
+    out.limits.effort = joint.limits->effort;
+  }
+  model_.joints.push_back(std::move(out));
+}
+
+void Builder::addInertia(const urdf::Link& link, int owner, const Transform& link_in_owner,
+                         bool moved_directly) {
+  if (!link.inertial) {
+    if (moved_directly) {
+      throw ModelError(linkWhere(link.name) +
+                       " is moved by a joint but has no <inertial>; give its mass, centre of "
+                       "mass and inertia tensor");
+    }
+    return;
+  }
+  const urdf::Inertial& inertial = *link.inertial;
+  std::ostringstream msg;
+  msg.precision(10);
+  if (!(inertial.mass > 0.0)) {
+    if (!moved_directly && inertial.mass == 0.0) return;  // massless marker frame
+    msg << linkWhere(link.name) << ": mass must be > 0 (got " << inertial.mass << ")";
+    throw ModelError(msg.str());
+  }
+  Matrix3d inertia;
+  inertia << inertial.ixx, inertial.ixy, inertial.ixz, inertial.ixy, inertial.iyy, inertial.iyz,
+      inertial.ixz, inertial.iyz, inertial.izz;
+  if (!inertia.allFinite() || !std::isfinite(inertial.mass)) {
+    throw ModelError(linkWhere(link.name) + ": inertial values must be finite numbers");
+  }
+  if (const std::string violation = detail::inertiaViolation(inertia); !violation.empty()) {
+    throw ModelError(linkWhere(link.name) + ": " + violation);
+  }
+  if (owner < 0) return;  // rigidly attached to the base: no effect on the dynamics
+
+  // Express in the owner joint's frame and add to its body (parallel-axis theorem).
+  const Transform com_frame = link_in_owner * toTransform(inertial.origin);
+  const Matrix3d inertia_owner = com_frame.rotation * inertia * com_frame.rotation.transpose();
+  BodyInertia& body = model_.joints[owner].body;
+  const double m_total = body.mass + inertial.mass;
+  const Vector3d com = (body.mass * body.com + inertial.mass * com_frame.translation) / m_total;
+  auto shift = [](double m, const Vector3d& d) {
+    return Matrix3d(m * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose()));
+  };
+  body.inertia_com = body.inertia_com + shift(body.mass, body.com - com) + inertia_owner +
+                     shift(inertial.mass, com_frame.translation - com);
+  body.com = com;
+  body.mass = m_total;
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw ModelError("cannot read URDF file '" + path + "': " + std::strerror(errno));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+SourceLines checkXml(const std::string& xml, const std::string& source) {
+  TiXmlDocument document;
+  document.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
+  if (document.Error()) {
+    throw ModelError(source + ":" + std::to_string(document.ErrorRow()) + ":" +
+                     std::to_string(document.ErrorCol()) + ": malformed XML: " +
+                     document.ErrorDesc());
+  }
+  const TiXmlElement* robot = document.FirstChildElement("robot");
+  if (robot == nullptr) throw ModelError(source + ": not a URDF: no <robot> element");
+  SourceLines lines;
+  for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    const char* name = e->Attribute("name");
+    if (name == nullptr) continue;
+    if (e->ValueStr() == "link") lines.links[name] = e->Row();
+    if (e->ValueStr() == "joint") lines.joints[name] = e->Row();
+  }
+  return lines;
+}
+
+}  // namespace
+
+Model parseUrdfModel(const std::string& urdf_xml, const std::string& source,
+                     const std::string& base_frame, const std::string& end_effector_frame) {
+  SourceLines lines = checkXml(urdf_xml, source);
+  urdf::ModelInterfaceSharedPtr urdf;
+  std::string errors;
+  {
+    CapturedConsole console;
+    urdf = urdf::parseURDF(urdf_xml);
+    errors = console.errors();
+  }
+  if (!urdf) {
+    throw ModelError(source + ": invalid URDF: " + (errors.empty() ? "rejected by urdfdom" : errors));
+  }
+  return Builder(source, std::move(lines), *urdf).build(base_frame, end_effector_frame);
+}
+
+Model loadUrdfModel(const std::string& urdf_path, const std::string& base_frame,
+                    const std::string& end_effector_frame) {
+  return parseUrdfModel(readFile(urdf_path), urdf_path, base_frame, end_effector_frame);
+}
+
+}  // namespace crisp

@@ -1,0 +1,18 @@
+include(GoogleTest)
+
+function(crisp_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main crisp::core crisp::sim)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE CRISP_DATA_DIR="${CRISP_SOURCE_DATA_DIR}"
+                                             CRISP_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()
+
+crisp_add_test(test_analytic test_analytic.cpp)
+crisp_add_test(test_dynamics_properties test_dynamics_properties.cpp)
+crisp_add_test(test_lie test_lie.cpp)
+crisp_add_test(test_urdf_errors test_urdf_errors.cpp)
+crisp_add_test(test_reference_values test_reference_values.cpp)
+crisp_add_test(test_bullet_reference test_bullet_reference.cpp)
+crisp_add_test(test_mujoco_reference test_mujoco_reference.cpp)
