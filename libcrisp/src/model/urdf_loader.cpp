@@ -155,16 +155,16 @@ void Builder::visit(const urdf::Link& link, int owner, const Transform& link_in_
   addInertia(link, owner, link_in_owner, behind_moving_joint);
   for (const urdf::JointSharedPtr& joint : link.child_joints) {
     const urdf::LinkConstSharedPtr child = urdf_.getLink(joint->child_link_name);
-    if (!child) fail(jointWhere(joint->name) + ": child link missing");
+    if (!child) throw ModelError(jointWhere(joint->name) + ": child link missing");
     const bool child_on_chain = on_chain && chain_links_.count(child->name) > 0;
     const Transform origin = link_in_owner * toTransform(joint->parent_to_joint_origin_transform);
     if (joint->type == urdf::Joint::FLOATING || joint->type == urdf::Joint::PLANAR) {
-      fail(jointWhere(joint->name) + ": " + typeName(joint->type) +
+      throw ModelError(jointWhere(joint->name) + ": " + typeName(joint->type) +
            " joints are not supported (crisp models fixed-base serial arms)");
     }
     if (isMoving(joint->type) && child_on_chain) {
       Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
-      if (!(axis.norm() > 1e-9)) fail(jointWhere(joint->name) + ": axis must be non-zero");
+      if (!(axis.norm() > 1e-9)) throw ModelError(jointWhere(joint->name) + ": axis must be non-zero");
       axis.normalize();
       const Matrix3d align = alignZWith(axis);
       addJoint(*joint, origin * Transform{align, Vector3d::Zero()});
