@@ -17,7 +17,8 @@ if(CRISP_WERROR)
   add_compile_options(-Werror)
 endif()
 if(CRISP_SANITIZE)
-  add_compile_options(-fsanitize=${CRISP_SANITIZE} -fno-omit-frame-pointer)
+  # Any sanitizer report fails the test that triggered it.
+  add_compile_options(-fsanitize=${CRISP_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${CRISP_SANITIZE})
 endif()
 

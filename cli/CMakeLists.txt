@@ -1,1 +1,27 @@
+find_package(Git QUIET)
+set(CRISP_GIT_COMMIT "unknown")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
+                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE CRISP_GIT_COMMIT
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+endif()
+configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp @ONLY)
 
+# Every subcommand, as a library so tests can reach them; the binary is main() alone.
+add_library(crisp_cli STATIC
+  src/common.cpp
+  src/robot_catalog.cpp
+  src/command_robots.cpp
+  src/command_info.cpp
+  src/command_dynamics.cpp
+  src/command_validate_dynamics.cpp
+  src/command_bench.cpp
+)
+target_include_directories(crisp_cli PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(crisp_cli PRIVATE CRISP_SOURCE_DATA_DIR="${CRISP_SOURCE_DATA_DIR}")
+target_link_libraries(crisp_cli PUBLIC crisp::core crisp::sim CLI11::CLI11 yaml-cpp fmt::fmt
+                                       nlohmann_json::nlohmann_json benchmark::benchmark)
+
+add_executable(crisp src/main.cpp)
+target_link_libraries(crisp PRIVATE crisp_cli)
+set_target_properties(crisp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -1,13 +1,13 @@
 // crisp's dynamics against Bullet's Featherstone btMultiBody, an independent
 // implementation built from the same Model, at random states within the limits.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <random>
-#include <unistd.h>
 
 #include "crisp/algorithms/algorithms.hpp"
 #include "crisp/sim/bullet_reference.hpp"
@@ -17,9 +17,12 @@ namespace crisp {
 namespace {
 
 constexpr int kStates = 200;
-constexpr double kTorqueTolerance = 1e-9;        // Nm (N for prismatic joints)
-constexpr double kInertiaTolerance = 1e-9;       // kg m^2 (kg)
-constexpr double kAccelerationTolerance = 1e-8;  // rad/s^2 (m/s^2)
+constexpr double kTorqueTolerance = 1e-9;   // Nm (N for prismatic joints)
+constexpr double kInertiaTolerance = 1e-9;  // kg m^2 (kg)
+// Forward dynamics: random torques within the effort limits give accelerations up
+// to ~1e4 rad/s^2 on light wrists, so the error is relative to max(1, |qdd|).
+constexpr double kRelativeAccelerationTolerance = 1e-11;
+constexpr double kAccelerationTolerance = 1e-8;  // rad/s^2, fd(rnea(qdd)) vs qdd (|qdd| <= 5)
 
 double maxAbs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 
@@ -29,20 +32,25 @@ struct MaxErrors {
   double mass_matrix = 0.0;
   double gravity = 0.0;
   double coriolis = 0.0;
-  double forward_dynamics = 0.0;
+  double forward_dynamics = 0.0;           // rad/s^2
+  double forward_dynamics_relative = 0.0;  // over max(1, |qdd|)
+  double largest_acceleration = 0.0;
   double round_trip = 0.0;  // Bullet forward dynamics of crisp's rnea torque vs qdd
   double bullet_asymmetry = 0.0;
 
   void report(const std::string& label) const {
     std::cout << "[bullet vs crisp] " << label << ": rnea " << inverse_dynamics << ", crba "
               << mass_matrix << ", gravity " << gravity << ", coriolis " << coriolis
-              << ", forward dynamics " << forward_dynamics << ", fd(rnea) round trip "
-              << round_trip << ", |M_bullet - M_bullet^T| " << bullet_asymmetry << "\n";
+              << ", forward dynamics " << forward_dynamics << " (relative "
+              << forward_dynamics_relative << ", |qdd| up to " << largest_acceleration
+              << "), fd(rnea) round trip " << round_trip << ", |M_bullet - M_bullet^T| "
+              << bullet_asymmetry << "\n";
     ::testing::Test::RecordProperty("max_error_rnea", std::to_string(inverse_dynamics));
     ::testing::Test::RecordProperty("max_error_crba", std::to_string(mass_matrix));
     ::testing::Test::RecordProperty("max_error_gravity", std::to_string(gravity));
     ::testing::Test::RecordProperty("max_error_coriolis", std::to_string(coriolis));
     ::testing::Test::RecordProperty("max_error_forward_dynamics", std::to_string(forward_dynamics));
+    ::testing::Test::RecordProperty("max_error_fd_round_trip", std::to_string(round_trip));
   }
 };
 
@@ -55,28 +63,37 @@ MaxErrors compareWithBullet(const Model& model, std::mt19937& rng) {
     const Eigen::VectorXd q = test::randomConfiguration(model, rng);
     const Eigen::VectorXd qd = test::randomVector(n, 2.0, rng);
     const Eigen::VectorXd qdd = test::randomVector(n, 5.0, rng);
-    const Eigen::VectorXd tau = test::randomVector(n, 20.0, rng);
+    Eigen::VectorXd tau = test::randomVector(n, 1.0, rng);
+    for (int i = 0; i < n; ++i) {
+      const double effort = model.joints[i].limits.effort;
+      tau[i] *= effort > 0.0 ? effort : 20.0;
+    }
 
     const Eigen::VectorXd tau_crisp = rnea(model, data, q, qd, qdd);
     e.inverse_dynamics =
         std::max(e.inverse_dynamics, maxAbs(tau_crisp - bullet.inverseDynamics(q, qd, qdd)));
     const Eigen::MatrixXd m_bullet = bullet.massMatrix(q);
-    e.mass_matrix = std::max(e.mass_matrix, maxAbs(Eigen::MatrixXd(crba(model, data, q)) - m_bullet));
+    e.mass_matrix =
+        std::max(e.mass_matrix, maxAbs(Eigen::MatrixXd(crba(model, data, q)) - m_bullet));
     e.bullet_asymmetry = std::max(e.bullet_asymmetry, maxAbs(m_bullet - m_bullet.transpose()));
-    e.gravity = std::max(e.gravity,
-                         maxAbs(Eigen::VectorXd(gravity(model, data, q)) - bullet.gravity(q)));
+    e.gravity =
+        std::max(e.gravity, maxAbs(Eigen::VectorXd(gravity(model, data, q)) - bullet.gravity(q)));
     e.coriolis = std::max(
         e.coriolis, maxAbs(Eigen::VectorXd(coriolis(model, data, q, qd)) - bullet.coriolis(q, qd)));
-    e.forward_dynamics =
-        std::max(e.forward_dynamics, maxAbs(Eigen::VectorXd(forwardDynamics(model, data, q, qd, tau)) -
-                                            bullet.forwardDynamics(q, qd, tau)));
+    const Eigen::VectorXd qdd_crisp = forwardDynamics(model, data, q, qd, tau);
+    const double fd_error = maxAbs(qdd_crisp - bullet.forwardDynamics(q, qd, tau));
+    const double qdd_size = qdd_crisp.cwiseAbs().maxCoeff();
+    e.forward_dynamics = std::max(e.forward_dynamics, fd_error);
+    e.forward_dynamics_relative =
+        std::max(e.forward_dynamics_relative, fd_error / std::max(1.0, qdd_size));
+    e.largest_acceleration = std::max(e.largest_acceleration, qdd_size);
     e.round_trip = std::max(e.round_trip, maxAbs(bullet.forwardDynamics(q, qd, tau_crisp) - qdd));
   }
   EXPECT_LE(e.inverse_dynamics, kTorqueTolerance);
   EXPECT_LE(e.mass_matrix, kInertiaTolerance);
   EXPECT_LE(e.gravity, kTorqueTolerance);
   EXPECT_LE(e.coriolis, kTorqueTolerance);
-  EXPECT_LE(e.forward_dynamics, kAccelerationTolerance);
+  EXPECT_LE(e.forward_dynamics_relative, kRelativeAccelerationTolerance);
   EXPECT_LE(e.round_trip, kAccelerationTolerance);
   return e;
 }
@@ -189,17 +206,22 @@ Matrix3d symmetric(double xx, double xy, double xz, double yy, double yz, double
   return m;
 }
 
+LinkInertial inertial(const char* link, int moved_by, double mass, const Vector3d& xyz,
+                      const Vector3d& rpy, const Matrix3d& inertia) {
+  return {link, moved_by, mass, xyz, rpy, inertia};
+}
+
 std::vector<LinkInertial> tiltedChainInertials() {
-  return {{"link1", 0, 2.5, {0.01, -0.02, 0.12}, {0.1, 0.2, -0.3},
-           symmetric(0.030, 0.002, -0.001, 0.025, 0.003, 0.012)},
-          {"link2", 1, 1.8, {0.15, 0.01, -0.02}, {0, 0.3, 0},
-           symmetric(0.008, -0.001, 0.0015, 0.020, 0.0005, 0.018)},
-          {"link3", 2, 1.2, {0, -0.05, 0.03}, {0, 0, 0},
-           symmetric(0.004, 0.0003, 0, 0.002, -0.0004, 0.0045)},
-          {"link4", 3, 0.9, {-0.04, 0.01, 0.02}, {0.2, -0.1, 0.4},
-           symmetric(0.0015, 0.0002, -0.0001, 0.0022, 0.0003, 0.0019)},
-          {"link5", 3, 0.7, {0.01, 0.02, -0.03}, {-0.4, 0.3, 0.2},
-           symmetric(0.0011, -0.0002, 0.0001, 0.0009, 0.00015, 0.0013)}};
+  return {inertial("link1", 0, 2.5, Vector3d(0.01, -0.02, 0.12), Vector3d(0.1, 0.2, -0.3),
+                   symmetric(0.030, 0.002, -0.001, 0.025, 0.003, 0.012)),
+          inertial("link2", 1, 1.8, Vector3d(0.15, 0.01, -0.02), Vector3d(0, 0.3, 0),
+                   symmetric(0.008, -0.001, 0.0015, 0.020, 0.0005, 0.018)),
+          inertial("link3", 2, 1.2, Vector3d(0, -0.05, 0.03), Vector3d(0, 0, 0),
+                   symmetric(0.004, 0.0003, 0, 0.002, -0.0004, 0.0045)),
+          inertial("link4", 3, 0.9, Vector3d(-0.04, 0.01, 0.02), Vector3d(0.2, -0.1, 0.4),
+                   symmetric(0.0015, 0.0002, -0.0001, 0.0022, 0.0003, 0.0019)),
+          inertial("link5", 3, 0.7, Vector3d(0.01, 0.02, -0.03), Vector3d(-0.4, 0.3, 0.2),
+                   symmetric(0.0011, -0.0002, 0.0001, 0.0009, 0.00015, 0.0013))};
 }
 
 class TiltedChain : public ::testing::Test {
@@ -257,7 +279,7 @@ TEST_F(TiltedChain, MergedFixedLinkMatchesHandComputation) {
         const Vector3d axis = data.joint_pose[j].rotation.col(2);
         const Vector3d lever = com - data.joint_pose[j].translation;
         g_hand[j] -= model_.joints[j].type == JointType::kPrismatic ? axis.dot(weight)
-                                                                     : axis.dot(lever.cross(weight));
+                                                                    : axis.dot(lever.cross(weight));
       }
       if (link.moved_by >= 2) prismatic_mass += link.mass;
       if (link.moved_by >= 3) {

@@ -20,8 +20,8 @@ btQuaternion toBullet(const Matrix3d& rotation) {
 // btMultiBody wants a diagonal inertia in each link's frame, so every link frame is
 // the body's principal frame at its centre of mass.
 struct PrincipalFrame {
-  Matrix3d axes;          // columns: principal axes in the joint frame (a rotation)
-  Vector3d moments;       // diagonal inertia in those axes
+  Matrix3d axes;     // columns: principal axes in the joint frame (a rotation)
+  Vector3d moments;  // diagonal inertia in those axes
 };
 
 PrincipalFrame principalFrame(const Matrix3d& inertia_com) {
@@ -62,8 +62,8 @@ struct BulletReference::Impl {
       body->addLinkForce(i, masses[i] * gravity);
       body->addJointTorque(i, tau[i]);
     }
-    body->computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, scratch_r, scratch_v,
-                                                               scratch_m, false, false, false);
+    body->computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, scratch_r, scratch_v, scratch_m,
+                                                               false, false, false);
     // The ABA writes 6 base entries then the joint accelerations at scratch_r[dof].
     Eigen::VectorXd qdd(dof());
     for (int i = 0; i < dof(); ++i) qdd[i] = scratch_r[dof() + 6 + i];

@@ -25,9 +25,6 @@ using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 
 Matrix3d toMatrix(const mjtNum* row_major) { return Eigen::Map<const RowMajor3>(row_major); }
 Vector3d toVector(const mjtNum* v) { return Vector3d(v[0], v[1], v[2]); }
-Matrix3d quatToMatrix(const mjtNum* q) {
-  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-}
 
 // Inertia of a mass m at offset d, about the reference point (parallel-axis term).
 Matrix3d parallelAxis(double m, const Vector3d& d) {
@@ -97,7 +94,10 @@ struct MujocoReference::Impl {
   }
   std::string bodyName(int body) const {
     const char* name = mj_id2name(model, mjOBJ_BODY, body);
-    return name != nullptr ? name : "#" + std::to_string(body);
+    if (name != nullptr) return name;
+    std::string unnamed = "#";  // (prefix + to_string trips a GCC 12 -Wrestrict false positive)
+    unnamed += std::to_string(body);
+    return unnamed;
   }
 
   // C(q, qd) qd + g(q), MuJoCo's velocity-stage bias force.
@@ -156,8 +156,9 @@ MujocoReference::MujocoReference(const std::string& mjcf_path, const Model& cris
     throw std::runtime_error("MuJoCo cannot load MJCF '" + mjcf_path + "': " + error);
   }
   s.data = mj_makeData(s.model);
-  mjModel* m = s.model;
-  mjData* d = s.data;
+  // (::mjModel: inside the class the bare name is the accessor.)
+  ::mjModel* m = s.model;
+  ::mjData* d = s.data;
   const std::string crisp_source =
       crisp_model.source.empty() ? "the crisp model" : crisp_model.source;
 
@@ -204,8 +205,9 @@ MujocoReference::MujocoReference(const std::string& mjcf_path, const Model& cris
   mj_kinematics(m, d);
   const char* base_name = crisp_model.base_frame.c_str();
   if (const int b = mj_name2id(m, mjOBJ_BODY, base_name); b >= 0) {
-    if (m->body_weldid[b] != 0)
+    if (m->body_weldid[b] != 0) {
       s.fail("base body '" + crisp_model.base_frame + "' is not fixed to the world");
+    }
     s.base_in_world = s.bodyWorldPose(b);
   } else if (const int site = mj_name2id(m, mjOBJ_SITE, base_name); site >= 0) {
     if (m->body_weldid[m->site_bodyid[site]] != 0) {
@@ -237,18 +239,18 @@ MujocoReference::MujocoReference(const std::string& mjcf_path, const Model& cris
     std::ostringstream why;
     why.precision(12);
     if (std::abs(mj.mass - crisp_mass) > kMassTolerance * std::abs(crisp_mass)) {
-      why << "mass " << mj.mass << " differs from " << crisp_mass;
+      why << "mass " << mj.mass << " differs from the crisp model's " << crisp_mass;
     } else if ((mj.com - crisp_com).norm() > kComTolerance) {
-      why << "centre of mass (base frame, q = 0) " << str(mj.com) << " differs from "
-          << str(crisp_com);
+      why << "centre of mass (base frame, q = 0) " << str(mj.com)
+          << " differs from the crisp model's " << str(crisp_com);
     } else if ((mj.inertia_com - crisp_inertia).norm() > kInertiaTolerance * crisp_inertia.norm()) {
-      why << "inertia about the CoM (base axes, q = 0) " << str(mj.inertia_com) << " differs from "
-          << str(crisp_inertia) << " (relative error "
+      why << "inertia about the CoM (base axes, q = 0) " << str(mj.inertia_com)
+          << " differs from the crisp model's " << str(crisp_inertia) << " (relative error "
           << (mj.inertia_com - crisp_inertia).norm() / crisp_inertia.norm() << ")";
     }
     if (!why.str().empty()) {
-      s.fail("body '" + body_name + "' (joint '" + joint.name + "'): " + why.str() + " in " +
-             crisp_source + " (link '" + joint.child_link + "' and its fixed children)");
+      s.fail("body '" + body_name + "' (joint '" + joint.name + "'): " + why.str() + " (" +
+             crisp_source + ": link '" + joint.child_link + "' and its fixed children)");
     }
   }
 

@@ -1,0 +1,31 @@
+#pragma once
+// What every subcommand shares: how it reports bad usage and its exit status.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace crisp::cli {
+
+// Bad usage (exit code 2), as opposed to a failure while working (exit code 1).
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitUsage = 2;
+
+// Each subcommand registers itself on the app; its callback stores the exit code.
+void addRobotsCommand(CLI::App& app, int& exit_code);
+void addInfoCommand(CLI::App& app, int& exit_code);
+void addDynamicsCommand(CLI::App& app, int& exit_code);
+void addValidateDynamicsCommand(CLI::App& app, int& exit_code);
+void addBenchCommand(CLI::App& app, int& exit_code);
+
+// Parses "v1,v2,...,vn" (n given) for options such as --q.
+std::vector<double> parseVector(const std::string& text, std::size_t expected, const char* option);
+
+void printJson(const nlohmann::json& value);
+
+}  // namespace crisp::cli

@@ -1,0 +1,33 @@
+// crisp robots: the robot descriptions crisp ships.
+#include <fmt/core.h>
+
+#include "command.hpp"
+#include "robot_catalog.hpp"
+
+namespace crisp::cli {
+
+void addRobotsCommand(CLI::App& app, int& exit_code) {
+  auto* command = app.add_subcommand("robots", "List the robots crisp knows");
+  auto json = std::make_shared<bool>(false);
+  command->add_flag("--json", *json, "Machine-readable output");
+  command->callback([json, &exit_code] {
+    nlohmann::json list = nlohmann::json::array();
+    std::vector<std::string> rows;
+    for (const std::string& name : availableRobots()) {
+      const RobotDescription robot = loadRobotPreset(name);
+      const Model model = robot.loadModel();
+      list.push_back({{"name", name}, {"dof", model.dof()}, {"description", robot.description}});
+      rows.push_back(fmt::format("{:<10} {:>3}  {}", name, model.dof(), robot.description));
+    }
+    if (*json) {
+      printJson({{"robots", list}});
+    } else {
+      fmt::print("{:<10} {:>3}  {}\n", "NAME", "DOF", "DESCRIPTION");
+      for (const std::string& row : rows) fmt::print("{}\n", row);
+      if (rows.empty()) fmt::print("(no robots found in {}/robots)\n", dataDirectory());
+    }
+    exit_code = 0;
+  });
+}
+
+}  // namespace crisp::cli

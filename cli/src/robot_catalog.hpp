@@ -1,0 +1,52 @@
+#pragma once
+// Robot descriptions shipped in datasets/robots/NAME/NAME.yaml, and users' own
+// robots given as --urdf FILE --ee FRAME: one RobotDescription either way.
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "crisp/model/model.hpp"
+
+namespace crisp::cli {
+
+struct RobotDescription {
+  std::string name;
+  std::string description;
+  std::string preset_path;  // empty for --urdf robots
+  std::string urdf_path;
+  std::string mjcf_path;    // empty when there is no simulator model
+  std::string base_frame;
+  std::string end_effector_frame;
+  std::string flange_frame;
+  std::vector<std::string> joints;
+  std::vector<double> home;
+  bool firmware_gravity_compensation = false;
+  std::string safe_state = "joint_damping";
+  std::vector<double> safe_damping;
+
+  Model loadModel() const;
+};
+
+// Folder holding robots/: --data-dir, then $CRISP_DATA_DIR, then the source tree
+// the binary was built from, then ../share/crisp next to the binary.
+std::string dataDirectory();
+void setDataDirectoryOverride(const std::string& directory);
+
+std::vector<std::string> availableRobots();
+// Throws std::runtime_error naming the preset file, key and what was expected.
+RobotDescription loadRobotPreset(const std::string& name);
+
+// The options that choose a robot, shared by every subcommand.
+struct RobotSelection {
+  std::string robot;
+  std::string urdf;
+  std::string end_effector;
+  std::string base;
+  std::string mjcf;
+
+  void addOptions(CLI::App& command);
+  RobotDescription resolve() const;
+};
+
+}  // namespace crisp::cli
