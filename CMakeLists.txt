@@ -10,6 +10,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(CRISP_WERROR "Treat warnings as errors" OFF)
+option(CRISP_NATIVE "Optimise for this machine's CPU (-march=native); off for portable packages" ON)
 set(CRISP_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
 
 add_compile_options(-Wall -Wextra)

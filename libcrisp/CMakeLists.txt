@@ -17,5 +17,10 @@ target_include_directories(crisp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(crisp_core PUBLIC Eigen3::Eigen PRIVATE ${urdfdom_LIBRARIES} PkgConfig::TINYXML)
-target_compile_options(crisp_core PRIVATE $<$<CONFIG:Release>:-O3>)
+# Code tuned for the CPU it runs on (the real-time PC usually builds crisp itself).
+# PUBLIC: Eigen's fixed-size types change alignment with the instruction set, so
+# every program using libcrisp must be compiled with the same flags.
+if(CRISP_NATIVE)
+  target_compile_options(crisp_core PUBLIC -march=native)
+endif()
 set_target_properties(crisp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -12,7 +12,18 @@ endfunction()
 crisp_add_test(test_analytic test_analytic.cpp)
 crisp_add_test(test_dynamics_properties test_dynamics_properties.cpp)
 crisp_add_test(test_lie test_lie.cpp)
+crisp_add_test(test_joint_sincos test_joint_sincos.cpp)
+target_include_directories(test_joint_sincos PRIVATE ${CMAKE_SOURCE_DIR}/libcrisp/src)
 crisp_add_test(test_urdf_errors test_urdf_errors.cpp)
 crisp_add_test(test_reference_values test_reference_values.cpp)
 crisp_add_test(test_bullet_reference test_bullet_reference.cpp)
 crisp_add_test(test_mujoco_reference test_mujoco_reference.cpp)
+
+crisp_add_test(test_cli test_cli.cpp)
+target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli PRIVATE CRISP_BINARY="$<TARGET_FILE:crisp>")
+add_dependencies(test_cli crisp)
+
+add_test(NAME man_pages COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_man_pages.sh
+                                ${CMAKE_SOURCE_DIR}/man $<TARGET_FILE:crisp>)
+set_tests_properties(man_pages PROPERTIES LABELS unit)

@@ -58,12 +58,14 @@ class PlanarTwoLink : public ::testing::Test {
             "<joint name='j1' type='continuous'><parent link='base'/><child link='l1'/>"
             "<axis xyz='0 0 1'/></joint>"
             "<link name='l1'>" +
-                inertial(m1, "0.25 0 0", "ixx='0.01' iyy='0.035' izz='0.04' ixy='0' ixz='0' iyz='0'") +
+                inertial(m1, "0.25 0 0",
+                         "ixx='0.01' iyy='0.035' izz='0.04' ixy='0' ixz='0' iyz='0'") +
                 "</link>"
                 "<joint name='j2' type='continuous'><parent link='l1'/><child link='l2'/>"
                 "<origin xyz='0.6 0 0'/><axis xyz='0 0 1'/></joint>"
                 "<link name='l2'>" +
-                inertial(m2, "0.3 0 0", "ixx='0.005' iyy='0.018' izz='0.02' ixy='0' ixz='0' iyz='0'") +
+                inertial(m2, "0.3 0 0",
+                         "ixx='0.005' iyy='0.018' izz='0.02' ixy='0' ixz='0' iyz='0'") +
                 "</link></robot>",
             "planar.urdf", "base", "l2")),
         data_(model_) {
@@ -86,9 +88,9 @@ TEST_F(PlanarTwoLink, MassCoriolisGravityMatchClosedForm) {
     m(1, 1) = m2 * lc2 * lc2 + i2;
     const double h = m2 * l1 * lc2 * s2;
     const Eigen::Vector2d c(-h * (2 * qd[0] * qd[1] + qd[1] * qd[1]), h * qd[0] * qd[0]);
-    const Eigen::Vector2d g((m1 * lc1 + m2 * l1) * g0 * std::cos(q[0]) +
-                                m2 * lc2 * g0 * std::cos(q[0] + q[1]),
-                            m2 * lc2 * g0 * std::cos(q[0] + q[1]));
+    const Eigen::Vector2d g(
+        (m1 * lc1 + m2 * l1) * g0 * std::cos(q[0]) + m2 * lc2 * g0 * std::cos(q[0] + q[1]),
+        m2 * lc2 * g0 * std::cos(q[0] + q[1]));
     EXPECT_LT((crba(model_, data_, q) - m).cwiseAbs().maxCoeff(), kTol);
     EXPECT_LT((coriolis(model_, data_, q, qd) - c).cwiseAbs().maxCoeff(), kTol);
     EXPECT_LT((gravity(model_, data_, q) - g).cwiseAbs().maxCoeff(), kTol);

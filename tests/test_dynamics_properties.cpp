@@ -102,8 +102,9 @@ TEST_P(DynamicsProperties, ExternalWrenchEntersAsJacobianTranspose) {
     // the origin; rotate its world-aligned Jacobian into the joint frame.
     forwardKinematics(model_, data_, q);
     const Matrix3d joint_rotation = data_.joint_pose[body].rotation;
-    Matrix6X j = frameJacobian(model_, data_, q, model_.requireFrame(model_.joints[body].child_link),
-                               ReferenceFrame::kLocalWorldAligned);
+    Matrix6X j =
+        frameJacobian(model_, data_, q, model_.requireFrame(model_.joints[body].child_link),
+                      ReferenceFrame::kLocalWorldAligned);
     j.topRows<3>() = joint_rotation.transpose() * j.topRows<3>();
     j.bottomRows<3>() = joint_rotation.transpose() * j.bottomRows<3>();
     const Eigen::VectorXd expected = free_tau - j.transpose() * wrenches[body];

@@ -114,4 +114,4 @@ if [[ $failures -gt 0 ]]; then
   echo "$failures problem(s) in the man pages in $man_dir" >&2
   exit 1
 fi
-echo "man pages OK: ${#pages[@]} pages, subcommands: $(echo $subcommands)"
+echo "man pages OK: ${#pages[@]} pages, subcommands: ${subcommands//$'\n'/ }"

@@ -50,7 +50,7 @@ TEST(UrdfErrors, MissingFileNamesThePath) {
     FAIL() << "no error";
   } catch (const ModelError& e) {
     EXPECT_STREQ(e.what(),
-                         "cannot read URDF file '/nonexistent/robot.urdf': No such file or directory");
+                 "cannot read URDF file '/nonexistent/robot.urdf': No such file or directory");
   }
 }
 
@@ -81,20 +81,20 @@ TEST(UrdfErrors, NonPositiveMass) {
 }
 
 TEST(UrdfErrors, InertiaNotPositiveDefinite) {
-  const std::string message = errorOf(arm(
-      "<inertial><mass value='1'/><inertia ixx='0.1' iyy='-0.1' izz='0.1' ixy='0' ixz='0' "
-      "iyz='0'/></inertial>"));
+  const std::string message = errorOf(
+      arm("<inertial><mass value='1'/><inertia ixx='0.1' iyy='-0.1' izz='0.1' ixy='0' ixz='0' "
+          "iyz='0'/></inertial>"));
   EXPECT_EQ(message.rfind("arm.urdf:6: link 'l2': inertia tensor is not positive definite", 0), 0u)
       << message;
 }
 
 TEST(UrdfErrors, InertiaViolatesTriangleInequality) {
-  const std::string message = errorOf(arm(
-      "<inertial><mass value='1'/><inertia ixx='0.1' iyy='0.1' izz='0.3' ixy='0' ixz='0' "
-      "iyz='0'/></inertial>"));
-  EXPECT_EQ(message.rfind("arm.urdf:6: link 'l2': inertia tensor violates the triangle inequality",
-                          0),
-            0u)
+  const std::string message = errorOf(
+      arm("<inertial><mass value='1'/><inertia ixx='0.1' iyy='0.1' izz='0.3' ixy='0' ixz='0' "
+          "iyz='0'/></inertial>"));
+  EXPECT_EQ(
+      message.rfind("arm.urdf:6: link 'l2': inertia tensor violates the triangle inequality", 0),
+      0u)
       << message;
 }
 
@@ -124,7 +124,8 @@ TEST(UrdfErrors, ChainMustConnectBaseAndEndEffector) {
 TEST(UrdfErrors, UrdfdomRejectionsCarryItsReason) {
   const std::string message = errorOf(
       "<robot name='x'><link name='a'/><joint name='j' type='revolute'><parent link='a'/>"
-      "<child link='missing'/><limit lower='0' upper='1' effort='1' velocity='1'/></joint></robot>");
+      "<child link='missing'/><limit lower='0' upper='1' effort='1' "
+      "velocity='1'/></joint></robot>");
   EXPECT_EQ(message.rfind("arm.urdf: invalid URDF: ", 0), 0u) << message;
   EXPECT_NE(message.find("missing"), std::string::npos) << message;
 }

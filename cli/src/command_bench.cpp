@@ -45,7 +45,8 @@ struct Kernel {
 void addBenchCommand(CLI::App& app, int& exit_code) {
   auto* bench = app.add_subcommand("bench", "Benchmarks");
   bench->require_subcommand(1);
-  auto* command = bench->add_subcommand("dynamics", "Median time per call of the dynamics kernels, against MuJoCo");
+  auto* command = bench->add_subcommand(
+      "dynamics", "Median time per call of the dynamics kernels, against MuJoCo");
   struct Options {
     RobotSelection robot;
     int rounds = 400;
@@ -53,7 +54,9 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
   };
   auto options = std::make_shared<Options>();
   options->robot.addOptions(*command);
-  command->add_option("--rounds", options->rounds, "Timed batches of 256 states per kernel (default 400)")
+  command
+      ->add_option("--rounds", options->rounds,
+                   "Timed batches of 256 states per kernel (default 400)")
       ->check(CLI::Range(1, 1000000));
   command->add_flag("--json", options->json, "Machine-readable output");
   command->callback([options, &exit_code] {
@@ -61,7 +64,8 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
     const Model model = robot.loadModel();
     Data data(model);
     std::unique_ptr<sim::MujocoReference> reference;
-    if (!robot.mjcf_path.empty()) reference = std::make_unique<sim::MujocoReference>(robot.mjcf_path, model);
+    if (!robot.mjcf_path.empty())
+      reference = std::make_unique<sim::MujocoReference>(robot.mjcf_path, model);
     mjModel* m = reference ? reference->mjModel() : nullptr;
     mjData* d = reference ? reference->mjData() : nullptr;
 
@@ -85,22 +89,38 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
       site = mj_name2id(m, mjOBJ_SITE, model.end_effector_frame.c_str());
       if (site < 0) body = mj_name2id(m, mjOBJ_BODY, model.end_effector_frame.c_str());
     }
-    std::vector<mjtNum> jacp(3 * (m ? m->nv : 1)), jacr(jacp), dense(m ? m->nv * m->nv : 1), out(m ? m->nv : 1);
+    std::vector<mjtNum> jacp(3 * (m ? m->nv : 1)), jacr(jacp), dense(m ? m->nv * m->nv : 1),
+        out(m ? m->nv : 1);
     auto mj = [&](auto&& body_fn) -> std::function<void(int)> {
       if (m == nullptr) return {};
       return body_fn;
     };
     std::vector<Kernel> kernels = {
-        {"fk", [&](int s) { forwardKinematics(model, data, q[s]); benchmark::DoNotOptimize(data.joint_pose[n - 1]); },
-         mj([&](int s) { reference->setState(q[s], zero); mj_kinematics(m, d); }), "mj_kinematics"},
-        {"jacobian", [&](int s) { benchmark::DoNotOptimize(frameJacobian(model, data, q[s], ee, ReferenceFrame::kLocalWorldAligned)); },
+        {"fk",
+         [&](int s) {
+           forwardKinematics(model, data, q[s]);
+           benchmark::DoNotOptimize(data.joint_pose[n - 1]);
+         },
+         mj([&](int s) {
+           reference->setState(q[s], zero);
+           mj_kinematics(m, d);
+         }),
+         "mj_kinematics"},
+        {"jacobian",
+         [&](int s) {
+           benchmark::DoNotOptimize(
+               frameJacobian(model, data, q[s], ee, ReferenceFrame::kLocalWorldAligned));
+         },
          mj([&](int s) {
            reference->setState(q[s], zero);
            mj_kinematics(m, d);
            mj_comPos(m, d);
-           if (site >= 0) mj_jacSite(m, d, jacp.data(), jacr.data(), site);
-           else mj_jacBody(m, d, jacp.data(), jacr.data(), body);
-         }), "mj_kinematics+mj_comPos+mj_jacSite"},
+           if (site >= 0)
+             mj_jacSite(m, d, jacp.data(), jacr.data(), site);
+           else
+             mj_jacBody(m, d, jacp.data(), jacr.data(), body);
+         }),
+         "mj_kinematics+mj_comPos+mj_jacSite"},
         {"rnea", [&](int s) { benchmark::DoNotOptimize(rnea(model, data, q[s], qd[s], qdd[s])); },
          mj([&](int s) {
            reference->setState(q[s], qd[s]);
@@ -109,15 +129,16 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
            mj_comPos(m, d);
            mj_comVel(m, d);
            mj_rne(m, d, 1, out.data());
-         }), "mj_kinematics+mj_comPos+mj_comVel+mj_rne(acc)"},
-        {"crba", [&](int s) { benchmark::DoNotOptimize(crba(model, data, q[s])); },
-         mj([&](int s) {
+         }),
+         "mj_kinematics+mj_comPos+mj_comVel+mj_rne(acc)"},
+        {"crba", [&](int s) { benchmark::DoNotOptimize(crba(model, data, q[s])); }, mj([&](int s) {
            reference->setState(q[s], zero);
            mj_kinematics(m, d);
            mj_comPos(m, d);
            mj_crb(m, d);
            mj_fullM(m, dense.data(), d->qM);
-         }), "mj_kinematics+mj_comPos+mj_crb+mj_fullM"},
+         }),
+         "mj_kinematics+mj_comPos+mj_crb+mj_fullM"},
         {"gravity", [&](int s) { benchmark::DoNotOptimize(gravity(model, data, q[s])); },
          mj([&](int s) {
            reference->setState(q[s], zero);
@@ -125,7 +146,8 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
            mj_comPos(m, d);
            mj_comVel(m, d);
            mj_rne(m, d, 0, out.data());
-         }), "mj_kinematics+mj_comPos+mj_comVel+mj_rne (qvel 0)"},
+         }),
+         "mj_kinematics+mj_comPos+mj_comVel+mj_rne (qvel 0)"},
         {"coriolis", [&](int s) { benchmark::DoNotOptimize(coriolis(model, data, q[s], qd[s])); },
          mj([&](int s) {
            reference->setState(q[s], qd[s]);
@@ -133,25 +155,35 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
            mj_comPos(m, d);
            mj_comVel(m, d);
            mj_rne(m, d, 0, out.data());
-         }), "mj_kinematics+mj_comPos+mj_comVel+mj_rne (bias C qd + g)"},
-        {"coriolis_matrix", [&](int s) { benchmark::DoNotOptimize(coriolisMatrix(model, data, q[s], qd[s])); }, {}, ""},
-        {"forward_dynamics", [&](int s) { benchmark::DoNotOptimize(forwardDynamics(model, data, q[s], qd[s], qdd[s])); },
+         }),
+         "mj_kinematics+mj_comPos+mj_comVel+mj_rne (bias C qd + g)"},
+        {"coriolis_matrix",
+         [&](int s) { benchmark::DoNotOptimize(coriolisMatrix(model, data, q[s], qd[s])); },
+         {},
+         ""},
+        {"forward_dynamics",
+         [&](int s) {
+           benchmark::DoNotOptimize(forwardDynamics(model, data, q[s], qd[s], qdd[s]));
+         },
          mj([&](int s) {
            reference->setState(q[s], qd[s]);
            for (int i = 0; i < n; ++i) d->qfrc_applied[i] = qdd[s][i];
            mj_forward(m, d);
-         }), "mj_forward"},
+         }),
+         "mj_forward"},
     };
 
     nlohmann::json results = nlohmann::json::object();
     if (!options->json) {
-      fmt::print("bench dynamics {}: median ns per call over {} batches of {} random states\n", robot.name,
-                 options->rounds, kStates);
-      fmt::print("  {:<18} {:>10} {:>10} {:>8}   {}\n", "kernel", "crisp_ns", "mujoco_ns", "speedup", "mujoco path");
+      fmt::print("bench dynamics {}: median ns per call over {} batches of {} random states\n",
+                 robot.name, options->rounds, kStates);
+      fmt::print("  {:<18} {:>10} {:>10} {:>8}   {}\n", "kernel", "crisp_ns", "mujoco_ns",
+                 "speedup", "mujoco path");
     }
     for (const Kernel& kernel : kernels) {
       for (int s = 0; s < kStates; ++s) kernel.crisp(s);  // warm caches
-      if (kernel.mujoco) for (int s = 0; s < kStates; ++s) kernel.mujoco(s);
+      if (kernel.mujoco)
+        for (int s = 0; s < kStates; ++s) kernel.mujoco(s);
       std::vector<double> ours, theirs;
       for (int round = 0; round < options->rounds; ++round) {
         ours.push_back(timeBatch(kernel.crisp));
@@ -167,10 +199,15 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
       if (!options->json) {
         fmt::print("  {:<18} {:>10.1f} {:>10} {:>8}   {}\n", kernel.name, median(ours),
                    theirs.empty() ? "-" : fmt::format("{:.1f}", median(theirs)),
-                   theirs.empty() ? "-" : fmt::format("{:.2f}x", median(theirs) / median(ours)), kernel.mujoco_path);
+                   theirs.empty() ? "-" : fmt::format("{:.2f}x", median(theirs) / median(ours)),
+                   kernel.mujoco_path);
       }
     }
-    if (options->json) printJson({{"robot", robot.name}, {"states", kStates}, {"rounds", options->rounds}, {"kernels", results}});
+    if (options->json)
+      printJson({{"robot", robot.name},
+                 {"states", kStates},
+                 {"rounds", options->rounds},
+                 {"kernels", results}});
     exit_code = 0;
   });
 }

@@ -35,7 +35,8 @@ void addDynamicsCommand(CLI::App& app, int& exit_code) {
   command->add_option("--q", options->q, "Joint positions v1,...,vn (rad, m)")->required();
   command->add_option("--qd", options->qd, "Joint velocities (default 0)");
   command->add_option("--qdd", options->qdd, "Joint accelerations (default 0)");
-  command->add_option("--frame", options->frame, "Frame for fk and jacobian (default: end effector)");
+  command->add_option("--frame", options->frame,
+                      "Frame for fk and jacobian (default: end effector)");
   command->add_option("--reference", options->reference, "Jacobian reference frame")
       ->check(CLI::IsMember({"world", "local", "local_world_aligned"}));
   command->add_flag("--json", options->json, "Machine-readable output");
@@ -44,15 +45,18 @@ void addDynamicsCommand(CLI::App& app, int& exit_code) {
     const Model model = robot.loadModel();
     const std::size_t n = model.dof();
     auto vector = [n](const std::string& text, const char* name) {
-      const std::vector<double> values = text.empty() ? std::vector<double>(n, 0.0) : parseVector(text, n, name);
+      const std::vector<double> values =
+          text.empty() ? std::vector<double>(n, 0.0) : parseVector(text, n, name);
       return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(values.data(), n));
     };
     const Eigen::VectorXd q = vector(options->q, "--q"), qd = vector(options->qd, "--qd"),
                           qdd = vector(options->qdd, "--qdd");
-    const int frame = options->frame.empty() ? model.end_effector : model.requireFrame(options->frame);
+    const int frame =
+        options->frame.empty() ? model.end_effector : model.requireFrame(options->frame);
     const ReferenceFrame reference = options->reference == "world" ? ReferenceFrame::kWorld
-                                     : options->reference == "local" ? ReferenceFrame::kLocal
-                                                                     : ReferenceFrame::kLocalWorldAligned;
+                                     : options->reference == "local"
+                                         ? ReferenceFrame::kLocal
+                                         : ReferenceFrame::kLocalWorldAligned;
     Data data(model);
     const Transform pose = framePose(model, data, q, frame);
     const Eigen::Quaterniond quaternion(pose.rotation);
@@ -77,15 +81,19 @@ void addDynamicsCommand(CLI::App& app, int& exit_code) {
       printJson(result);
     } else {
       const Eigen::IOFormat matrix_format(6, 0, "  ", "\n", "    ", "");
-      fmt::print("frame '{}' position [{:.6f}] quaternion xyzw [{:.6f}]\n", model.frames[frame].name,
-                 fmt::join(toVector(pose.translation), ", "),
-                 fmt::join(std::vector<double>{quaternion.x(), quaternion.y(), quaternion.z(), quaternion.w()}, ", "));
+      fmt::print("frame '{}' position [{:.6f}] quaternion xyzw [{:.6f}]\n",
+                 model.frames[frame].name, fmt::join(toVector(pose.translation), ", "),
+                 fmt::join(std::vector<double>{quaternion.x(), quaternion.y(), quaternion.z(),
+                                               quaternion.w()},
+                           ", "));
       std::ostringstream text;
       text << "jacobian (" << options->reference << ", rows vx vy vz wx wy wz):\n"
-           << jacobian.format(matrix_format) << "\nmass matrix:\n" << mass.format(matrix_format) << "\n";
+           << jacobian.format(matrix_format) << "\nmass matrix:\n"
+           << mass.format(matrix_format) << "\n";
       fmt::print("{}", text.str());
-      fmt::print("gravity  [{:.6f}]\ncoriolis [{:.6f}]\nrnea     [{:.6f}]\n", fmt::join(toVector(g), ", "),
-                 fmt::join(toVector(c), ", "), fmt::join(toVector(tau), ", "));
+      fmt::print("gravity  [{:.6f}]\ncoriolis [{:.6f}]\nrnea     [{:.6f}]\n",
+                 fmt::join(toVector(g), ", "), fmt::join(toVector(c), ", "),
+                 fmt::join(toVector(tau), ", "));
     }
     exit_code = 0;
   });

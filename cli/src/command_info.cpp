@@ -21,15 +21,14 @@ void addInfoCommand(CLI::App& app, int& exit_code) {
     const Model model = robot.loadModel();
     nlohmann::json joints = nlohmann::json::array();
     for (const Joint& joint : model.joints) {
-      nlohmann::json entry = {
-          {"name", joint.name},
-          {"type", joint.type == JointType::kRevolute
-                       ? (joint.limits.continuous ? "continuous" : "revolute")
-                       : "prismatic"},
-          {"link", joint.child_link},
-          {"velocity_limit", joint.limits.velocity},
-          {"effort_limit", joint.limits.effort},
-          {"mass", joint.body.mass}};
+      nlohmann::json entry = {{"name", joint.name},
+                              {"type", joint.type == JointType::kRevolute
+                                           ? (joint.limits.continuous ? "continuous" : "revolute")
+                                           : "prismatic"},
+                              {"link", joint.child_link},
+                              {"velocity_limit", joint.limits.velocity},
+                              {"effort_limit", joint.limits.effort},
+                              {"mass", joint.body.mass}};
       if (!joint.limits.continuous) {
         entry["lower"] = joint.limits.lower;
         entry["upper"] = joint.limits.upper;
@@ -56,13 +55,16 @@ void addInfoCommand(CLI::App& app, int& exit_code) {
       exit_code = 0;
       return;
     }
-    fmt::print("{}: {}\n", robot.name, robot.description.empty() ? "(no description)" : robot.description);
-    fmt::print("  urdf: {}\n  mjcf: {}\n", robot.urdf_path, robot.mjcf_path.empty() ? "(none)" : robot.mjcf_path);
+    fmt::print("{}: {}\n", robot.name,
+               robot.description.empty() ? "(no description)" : robot.description);
+    fmt::print("  urdf: {}\n  mjcf: {}\n", robot.urdf_path,
+               robot.mjcf_path.empty() ? "(none)" : robot.mjcf_path);
     fmt::print("  {} joints, base '{}', end effector '{}', moving mass {:.3f} kg\n", model.dof(),
                model.base_frame, model.end_effector_frame, model.totalMass());
-    if (robot.firmware_gravity_compensation) fmt::print("  gravity is compensated by the robot's firmware\n");
-    fmt::print("\n  {:<14} {:<10} {:>9} {:>9} {:>9} {:>8} {:>8}\n", "joint", "type", "lower", "upper",
-               "vel", "effort", "mass");
+    if (robot.firmware_gravity_compensation)
+      fmt::print("  gravity is compensated by the robot's firmware\n");
+    fmt::print("\n  {:<14} {:<10} {:>9} {:>9} {:>9} {:>8} {:>8}\n", "joint", "type", "lower",
+               "upper", "vel", "effort", "mass");
     for (const auto& joint : joints) {
       const bool limited = joint.contains("lower");
       fmt::print("  {:<14} {:<10} {:>9} {:>9} {:>9.4g} {:>8.4g} {:>8.4f}\n",

@@ -16,7 +16,8 @@ namespace {
 // Largest absolute error of each quantity against one reference engine.
 struct ErrorTable {
   std::map<std::string, double> max_error;
-  void record(const std::string& quantity, const Eigen::MatrixXd& ours, const Eigen::MatrixXd& theirs) {
+  void record(const std::string& quantity, const Eigen::MatrixXd& ours,
+              const Eigen::MatrixXd& theirs) {
     const double error = (ours - theirs).cwiseAbs().maxCoeff();
     double& worst = max_error[quantity];
     worst = std::max(worst, std::isfinite(error) ? error : INFINITY);
@@ -59,8 +60,9 @@ void addValidateDynamicsCommand(CLI::App& app, int& exit_code) {
   command->add_option("--samples", options->samples, "Random states (default 100)")
       ->check(CLI::Range(1, 10000000));
   command->add_option("--seed", options->seed, "Random seed (default 1)");
-  command->add_option("--tolerance", options->tolerance,
-                      "Largest absolute error accepted, in Nm, kg m^2, m and rad (default 1e-9)")
+  command
+      ->add_option("--tolerance", options->tolerance,
+                   "Largest absolute error accepted, in Nm, kg m^2, m and rad (default 1e-9)")
       ->check(CLI::PositiveNumber);
   command->add_flag("--json", options->json, "Machine-readable output");
   command->callback([options, &exit_code] {
@@ -69,13 +71,15 @@ void addValidateDynamicsCommand(CLI::App& app, int& exit_code) {
     Data data(model);
     sim::BulletReference bullet(model);
     std::unique_ptr<sim::MujocoReference> mujoco;
-    if (!robot.mjcf_path.empty()) mujoco = std::make_unique<sim::MujocoReference>(robot.mjcf_path, model);
+    if (!robot.mjcf_path.empty())
+      mujoco = std::make_unique<sim::MujocoReference>(robot.mjcf_path, model);
 
     // Frames the simulator model also has: the end effector and each moved link.
     std::vector<int> frames;
     if (mujoco) {
       for (const Joint& joint : model.joints) {
-        if (mujoco->hasFrame(joint.child_link)) frames.push_back(model.requireFrame(joint.child_link));
+        if (mujoco->hasFrame(joint.child_link))
+          frames.push_back(model.requireFrame(joint.child_link));
       }
       if (mujoco->hasFrame(model.end_effector_frame)) frames.push_back(model.end_effector);
     }
@@ -93,13 +97,17 @@ void addValidateDynamicsCommand(CLI::App& app, int& exit_code) {
       bullet_errors.record("mass_matrix", mass, bullet.massMatrix(s.q));
       bullet_errors.record("gravity", g, bullet.gravity(s.q));
       bullet_errors.record("coriolis", c, bullet.coriolis(s.q, s.qd));
-      bullet_errors.record("forward_dynamics", qdd, bullet.forwardDynamics(s.q, s.qd, s.tau));
+      const Eigen::VectorXd bullet_qdd = bullet.forwardDynamics(s.q, s.qd, s.tau);
+      bullet_errors.record("forward_dynamics", mass * qdd, mass * bullet_qdd);
+      bullet_errors.record("forward_dynamics_qdd", qdd, bullet_qdd);
       if (!mujoco) continue;
       mujoco_errors.record("rnea", tau, mujoco->inverseDynamics(s.q, s.qd, s.qdd));
       mujoco_errors.record("mass_matrix", mass, mujoco->massMatrix(s.q));
       mujoco_errors.record("gravity", g, mujoco->gravity(s.q));
       mujoco_errors.record("coriolis", c, mujoco->coriolis(s.q, s.qd));
-      mujoco_errors.record("forward_dynamics", qdd, mujoco->forwardDynamics(s.q, s.qd, s.tau));
+      const Eigen::VectorXd mujoco_qdd = mujoco->forwardDynamics(s.q, s.qd, s.tau);
+      mujoco_errors.record("forward_dynamics", mass * qdd, mass * mujoco_qdd);
+      mujoco_errors.record("forward_dynamics_qdd", qdd, mujoco_qdd);
       for (int frame : frames) {
         const std::string& name = model.frames[frame].name;
         const Eigen::MatrixXd jacobian =
@@ -112,19 +120,18 @@ void addValidateDynamicsCommand(CLI::App& app, int& exit_code) {
       }
     }
 
-    // Accelerations come out of a solve with M: their error is the torque error scaled
-    // by M^-1, so they are judged in rad/s^2 against the tolerance times 1e3.
-    const double acceleration_tolerance = options->tolerance * 1e3;
-    auto limit = [&](const std::string& quantity) {
-      return quantity == "forward_dynamics" ? acceleration_tolerance : options->tolerance;
-    };
+    // Accelerations come out of a solve with M, so their raw error grows with M^-1 (light
+    // wrists at large torques reach 1e4 rad/s^2). forward_dynamics is therefore judged as
+    // the torque the acceleration difference amounts to, M (qdd - qdd_ref), in Nm like the
+    // others; forward_dynamics_qdd reports the raw rad/s^2 difference for information.
+    auto judged = [](const std::string& quantity) { return quantity != "forward_dynamics_qdd"; };
     bool pass = true;
     nlohmann::json references = nlohmann::json::object();
     auto summarize = [&](const char* name, const ErrorTable& table) {
       nlohmann::json entry = nlohmann::json::object();
       for (const auto& [quantity, error] : table.max_error) {
         entry[quantity] = error;
-        pass = pass && error <= limit(quantity);
+        if (judged(quantity)) pass = pass && error <= options->tolerance;
       }
       references[name] = entry;
     };
@@ -136,25 +143,30 @@ void addValidateDynamicsCommand(CLI::App& app, int& exit_code) {
                  {"samples", options->samples},
                  {"seed", options->seed},
                  {"tolerance", options->tolerance},
-                 {"tolerances", {{"forward_dynamics", acceleration_tolerance}}},
                  {"references", references},
                  {"pass", pass}});
     } else {
       fmt::print("validate-dynamics {}: {} random states (seed {}), tolerance {:g}\n", robot.name,
                  options->samples, options->seed, options->tolerance);
       if (!mujoco) fmt::print("(no simulator model: MuJoCo skipped; give --mjcf FILE)\n");
-      fmt::print("  {:<18} {:>12} {:>12}\n", "quantity", "bullet", mujoco ? "mujoco" : "");
-      for (const char* quantity : {"rnea", "mass_matrix", "gravity", "coriolis", "forward_dynamics", "jacobian", "fk"}) {
+      fmt::print("  {:<22} {:>10} {:>10}\n", "quantity", "bullet", mujoco ? "mujoco" : "");
+      for (const char* quantity : {"rnea", "mass_matrix", "gravity", "coriolis", "forward_dynamics",
+                                   "forward_dynamics_qdd", "jacobian", "fk"}) {
         auto cell = [&](const ErrorTable& table) {
           auto it = table.max_error.find(quantity);
           return it == table.max_error.end() ? std::string("-") : fmt::format("{:.2e}", it->second);
         };
-        const double worst = std::max(bullet_errors.max_error.count(quantity) ? bullet_errors.max_error[quantity] : 0.0,
-                                      mujoco_errors.max_error.count(quantity) ? mujoco_errors.max_error[quantity] : 0.0);
-        fmt::print("  {:<18} {:>12} {:>12}  {}\n", quantity, cell(bullet_errors), mujoco ? cell(mujoco_errors) : "",
-                   worst <= limit(quantity) ? "ok" : "FAIL");
+        const double worst = std::max(
+            bullet_errors.max_error.count(quantity) ? bullet_errors.max_error[quantity] : 0.0,
+            mujoco_errors.max_error.count(quantity) ? mujoco_errors.max_error[quantity] : 0.0);
+        fmt::print("  {:<22} {:>10} {:>10}  {}\n", quantity, cell(bullet_errors),
+                   mujoco ? cell(mujoco_errors) : "",
+                   !judged(quantity)             ? "(rad/s^2, not judged)"
+                   : worst <= options->tolerance ? "ok"
+                                                 : "FAIL");
       }
-      fmt::print("{}\n", pass ? "PASS: libcrisp agrees with every reference" : "FAIL: errors above tolerance");
+      fmt::print("{}\n", pass ? "PASS: libcrisp agrees with every reference"
+                              : "FAIL: errors above tolerance");
     }
     exit_code = pass ? 0 : kExitFailure;
   });

@@ -20,7 +20,8 @@ std::vector<double> parseVector(const std::string& text, std::size_t expected, c
   }
   if (values.size() != expected) {
     throw UsageError(std::string(option) + " needs " + std::to_string(expected) +
-                     " comma-separated values (one per joint), got " + std::to_string(values.size()));
+                     " comma-separated values (one per joint), got " +
+                     std::to_string(values.size()));
   }
   return values;
 }

@@ -12,14 +12,18 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("crisp ") + kVersion + " (" + kGitCommit + ")");
   std::string data_dir;
-  app.add_option("--data-dir", data_dir, "Folder with robots/ (default: $CRISP_DATA_DIR, the build tree, then the installed share/crisp)");
+  app.add_option("--data-dir", data_dir,
+                 "Folder with robots/ (default: $CRISP_DATA_DIR, the build tree, then the "
+                 "installed share/crisp)");
   int exit_code = 0;
   addRobotsCommand(app, exit_code);
   addInfoCommand(app, exit_code);
   addDynamicsCommand(app, exit_code);
   addValidateDynamicsCommand(app, exit_code);
   addBenchCommand(app, exit_code);
-  app.parse_complete_callback([&] { if (!data_dir.empty()) setDataDirectoryOverride(data_dir); });
+  app.parse_complete_callback([&] {
+    if (!data_dir.empty()) setDataDirectoryOverride(data_dir);
+  });
 
   const std::string command = argc > 1 ? argv[1] : "";
   try {

@@ -2,11 +2,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
-#include <unistd.h>
 
 #include "command.hpp"
 #include "crisp/model/urdf_loader.hpp"
@@ -30,7 +30,8 @@ fs::path executableDirectory() {
 [[noreturn]] void presetError(const std::string& file, const YAML::Node& node,
                               const std::string& message) {
   std::string where = file;
-  if (node.IsDefined() && node.Mark().line >= 0) where += ":" + std::to_string(node.Mark().line + 1);
+  if (node.IsDefined() && node.Mark().line >= 0)
+    where += ":" + std::to_string(node.Mark().line + 1);
   throw std::runtime_error(where + ": " + message);
 }
 
@@ -89,9 +90,9 @@ RobotDescription loadRobotPreset(const std::string& name) {
   if (!fs::exists(preset)) {
     std::string known;
     for (const std::string& robot : availableRobots()) known += (known.empty() ? "" : ", ") + robot;
-    throw std::runtime_error("unknown robot '" + name + "' (no " + preset.string() +
-                             "); known robots: " + (known.empty() ? "none" : known) +
-                             "; for your own robot use --urdf FILE --ee FRAME");
+    throw UsageError("unknown robot '" + name + "' (no " + preset.string() +
+                     "); known robots: " + (known.empty() ? "none" : known) +
+                     "; for your own robot use --urdf FILE --ee FRAME");
   }
   const std::string file = preset.string();
   YAML::Node root;
@@ -105,33 +106,35 @@ RobotDescription loadRobotPreset(const std::string& name) {
   robot.name = optional<std::string>(root, file, "name", "a string", name);
   robot.description = optional<std::string>(root, file, "description", "a string", "");
   robot.urdf_path = resolvePath(preset, required<std::string>(root, file, "urdf", "a file path"));
-  robot.mjcf_path = resolvePath(preset, optional<std::string>(root, file, "mjcf", "a file path", ""));
+  robot.mjcf_path =
+      resolvePath(preset, optional<std::string>(root, file, "mjcf", "a file path", ""));
   robot.base_frame = optional<std::string>(root, file, "base_frame", "a link name", "");
-  robot.end_effector_frame =
-      required<std::string>(root, file, "end_effector_frame", "a link name");
+  robot.end_effector_frame = required<std::string>(root, file, "end_effector_frame", "a link name");
   robot.flange_frame =
       optional<std::string>(root, file, "flange_frame", "a link name", robot.end_effector_frame);
   robot.joints = required<std::vector<std::string>>(root, file, "joints", "a list of joint names");
   robot.home = optional<std::vector<double>>(root, file, "home", "a list of numbers (rad)", {});
   robot.firmware_gravity_compensation =
       optional<bool>(root, file, "firmware_gravity_compensation", "true or false", false);
-  robot.safe_state =
-      optional<std::string>(root, file, "safe_state", "joint_damping or zero_torque", "joint_damping");
+  robot.safe_state = optional<std::string>(root, file, "safe_state", "joint_damping or zero_torque",
+                                           "joint_damping");
   if (robot.safe_state != "joint_damping" && robot.safe_state != "zero_torque") {
-    presetError(file, root["safe_state"], "key 'safe_state' must be joint_damping or zero_torque (got '" +
-                                              robot.safe_state + "')");
+    presetError(
+        file, root["safe_state"],
+        "key 'safe_state' must be joint_damping or zero_torque (got '" + robot.safe_state + "')");
   }
   robot.safe_damping =
       optional<std::vector<double>>(root, file, "safe_damping", "a list of numbers (Nm s/rad)", {});
   const std::size_t n = robot.joints.size();
   if (!robot.home.empty() && robot.home.size() != n) {
-    presetError(file, root["home"], "key 'home' has " + std::to_string(robot.home.size()) +
-                                        " values; expected one per joint (" + std::to_string(n) + ")");
+    presetError(file, root["home"],
+                "key 'home' has " + std::to_string(robot.home.size()) +
+                    " values; expected one per joint (" + std::to_string(n) + ")");
   }
   if (!robot.safe_damping.empty() && robot.safe_damping.size() != n) {
-    presetError(file, root["safe_damping"], "key 'safe_damping' has " +
-                                                std::to_string(robot.safe_damping.size()) +
-                                                " values; expected " + std::to_string(n));
+    presetError(file, root["safe_damping"],
+                "key 'safe_damping' has " + std::to_string(robot.safe_damping.size()) +
+                    " values; expected " + std::to_string(n));
   }
   return robot;
 }
@@ -155,8 +158,8 @@ Model RobotDescription::loadModel() const {
 
 void RobotSelection::addOptions(CLI::App& command) {
   auto* robot_option = command.add_option("--robot", robot, "Robot name (see `crisp robots`)");
-  auto* urdf_option = command.add_option("--urdf", urdf, "Your own robot: URDF file")
-                          ->check(CLI::ExistingFile);
+  auto* urdf_option =
+      command.add_option("--urdf", urdf, "Your own robot: URDF file")->check(CLI::ExistingFile);
   command.add_option("--ee", end_effector, "End-effector link (with --urdf)");
   command.add_option("--base", base, "Base link (with --urdf; default: the URDF root)");
   command.add_option("--mjcf", mjcf, "MuJoCo model of the robot (optional)")
@@ -170,8 +173,10 @@ RobotDescription RobotSelection::resolve() const {
     if (!mjcf.empty()) description.mjcf_path = mjcf;
     return description;
   }
-  if (urdf.empty()) throw UsageError("give --robot NAME (see `crisp robots`) or --urdf FILE --ee FRAME");
-  if (end_effector.empty()) throw UsageError("--ee FRAME is required with --urdf (the end-effector link)");
+  if (urdf.empty())
+    throw UsageError("give --robot NAME (see `crisp robots`) or --urdf FILE --ee FRAME");
+  if (end_effector.empty())
+    throw UsageError("--ee FRAME is required with --urdf (the end-effector link)");
   RobotDescription description;
   description.name = fs::path(urdf).stem().string();
   description.urdf_path = urdf;

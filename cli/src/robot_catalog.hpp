@@ -15,7 +15,7 @@ struct RobotDescription {
   std::string description;
   std::string preset_path;  // empty for --urdf robots
   std::string urdf_path;
-  std::string mjcf_path;    // empty when there is no simulator model
+  std::string mjcf_path;  // empty when there is no simulator model
   std::string base_frame;
   std::string end_effector_frame;
   std::string flange_frame;

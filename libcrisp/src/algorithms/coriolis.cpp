@@ -1,4 +1,5 @@
 #include "crisp/algorithms/lie.hpp"
+#include "kinematics_pass.hpp"
 #include "rnea_pass.hpp"
 
 namespace crisp {
@@ -43,16 +44,15 @@ Matrix6 forceCrossOperand(const Vector6& f) {
 // B = 1/2 ((v x*) Y - Y (v x) + (Y v) x*-operand), which gives B v = v x* Y v and a
 // skew-symmetric dY/dt - 2B, hence dM/dt - 2C skew. Composite sums over the chain
 // make it O(n^2).
-const MatrixX& coriolisMatrix(const Model& model, Data& data, ConstVectorRef q,
-                              ConstVectorRef qd) {
+const MatrixX& coriolisMatrix(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef qd) {
   const int n = model.dof();
   Vector6 parent_velocity = Vector6::Zero();
   std::array<Matrix6, kMaxDof>& composite_inertia = data.composite_coriolis;
   std::array<Matrix6, kMaxDof> composite_b;
+  detail::jointPoses(model, data, q, n);
   for (int i = 0; i < n; ++i) {
     const Joint& joint = model.joints[i];
-    Transform& pose = data.joint_pose[i];
-    detail::composeJointPose(joint, detail::parentPose(data, i), q[i], pose);
+    const Transform& pose = data.joint_pose[i];
     detail::motionSubspace(joint, pose, data.motion_subspace[i]);
     data.velocity[i] = parent_velocity + data.motion_subspace[i] * qd[i];
     data.subspace_rate[i] = detail::crossMotion(data.velocity[i], data.motion_subspace[i]);
@@ -74,8 +74,7 @@ const MatrixX& coriolisMatrix(const Model& model, Data& data, ConstVectorRef q,
   data.coriolis_matrix.setZero(n, n);
   for (int j = 0; j < n; ++j) {
     const Vector6& sj = data.motion_subspace[j];
-    const Vector6 column =
-        composite_inertia[j] * data.subspace_rate[j] + composite_b[j] * sj;
+    const Vector6 column = composite_inertia[j] * data.subspace_rate[j] + composite_b[j] * sj;
     for (int i = 0; i <= j; ++i) data.coriolis_matrix(i, j) = data.motion_subspace[i].dot(column);
     for (int i = j + 1; i < n; ++i) {
       const Vector6& si = data.motion_subspace[i];

@@ -7,13 +7,13 @@ namespace crisp {
 // sums, and M(i, j) = S_i . (Ic_j S_j) for i <= j.
 const MatrixX& crba(const Model& model, Data& data, ConstVectorRef q) {
   const int n = model.dof();
+  detail::jointPoses(model, data, q, n);
   for (int i = 0; i < n; ++i) {
     const Joint& joint = model.joints[i];
-    Transform& pose = data.joint_pose[i];
-    detail::composeJointPose(joint, detail::parentPose(data, i), q[i], pose);
+    const Transform& pose = data.joint_pose[i];
     detail::motionSubspace(joint, pose, data.motion_subspace[i]);
-    detail::worldInertia(joint.body, pose, data.composite_mass[i],
-                         data.composite_first_moment[i], data.composite_rotational_inertia[i]);
+    detail::worldInertia(joint.body, pose, data.composite_mass[i], data.composite_first_moment[i],
+                         data.composite_rotational_inertia[i]);
   }
   for (int i = n - 2; i >= 0; --i) {
     data.composite_mass[i] += data.composite_mass[i + 1];

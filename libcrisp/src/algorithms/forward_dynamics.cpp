@@ -4,8 +4,8 @@
 
 namespace crisp {
 
-const VectorX& forwardDynamics(const Model& model, Data& data, ConstVectorRef q,
-                               ConstVectorRef qd, ConstVectorRef tau) {
+const VectorX& forwardDynamics(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef qd,
+                               ConstVectorRef tau) {
   const int n = model.dof();
   // Bias torques first: rnea with zero acceleration gives C qd + g.
   VectorX zero = VectorX::Zero(n);

@@ -4,11 +4,7 @@
 namespace crisp {
 
 void forwardKinematics(const Model& model, Data& data, ConstVectorRef q) {
-  const int n = model.dof();
-  for (int i = 0; i < n; ++i) {
-    detail::composeJointPose(model.joints[i], detail::parentPose(data, i), q[i],
-                             data.joint_pose[i]);
-  }
+  detail::jointPoses(model, data, q, model.dof());
 }
 
 Transform framePose(const Model& model, const Data& data, int frame) {

@@ -8,9 +8,9 @@ namespace crisp {
 const VectorX& gravity(const Model& model, Data& data, ConstVectorRef q) {
   const int n = model.dof();
   data.tau.resize(n);
+  detail::jointPoses(model, data, q, n);
   for (int i = 0; i < n; ++i) {
     const Joint& joint = model.joints[i];
-    detail::composeJointPose(joint, detail::parentPose(data, i), q[i], data.joint_pose[i]);
     data.first_moment[i] = joint.body.mass * data.joint_pose[i].apply(joint.body.com);
   }
   double mass = 0.0;

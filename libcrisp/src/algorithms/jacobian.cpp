@@ -9,10 +9,7 @@ const Matrix6X& frameJacobian(const Model& model, Data& data, ConstVectorRef q, 
   const Frame& f = model.frames[frame];
   // Only joints up to the frame's joint move it (serial chain).
   const int last = f.joint;
-  for (int i = 0; i <= last; ++i) {
-    detail::composeJointPose(model.joints[i], detail::parentPose(data, i), q[i],
-                             data.joint_pose[i]);
-  }
+  detail::jointPoses(model, data, q, last + 1);
   data.frame_pose = last < 0 ? f.placement : data.joint_pose[last] * f.placement;
   data.jacobian.setZero(6, n);
   const Vector3d& origin = data.frame_pose.translation;

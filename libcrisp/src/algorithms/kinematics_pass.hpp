@@ -3,31 +3,51 @@
 // algorithm gets them fused into its own pass.
 #include <cmath>
 
+#include "crisp/algorithms/algorithms.hpp"
 #include "crisp/model/data.hpp"
 #include "crisp/model/model.hpp"
+#include "joint_sincos.hpp"
 
 namespace crisp::detail {
 
-// Pose of joint i in the base frame from its parent's pose (placement * Rz(q) or Tz(q)).
-inline void composeJointPose(const Joint& joint, const Transform& parent, double q,
-                             Transform& out) {
-  const Matrix3d fixed = parent.rotation * joint.placement.rotation;
-  out.translation.noalias() = parent.translation + parent.rotation * joint.placement.translation;
+// Placement of joint i in its parent's frame at q: placement * Rz(q) or * Tz(q).
+[[gnu::always_inline]] inline void jointPlacement(const Joint& joint, double q, Transform& out) {
+  const Matrix3d& r = joint.placement.rotation;
+  out.translation = joint.placement.translation;
   if (joint.type == JointType::kRevolute) {
-    const double c = std::cos(q);
-    const double s = std::sin(q);
-    out.rotation.col(0) = c * fixed.col(0) + s * fixed.col(1);
-    out.rotation.col(1) = c * fixed.col(1) - s * fixed.col(0);
-    out.rotation.col(2) = fixed.col(2);
+    double s, c;
+    jointSinCos(q, s, c);
+    out.rotation.col(0) = c * r.col(0) + s * r.col(1);
+    out.rotation.col(1) = c * r.col(1) - s * r.col(0);
+    out.rotation.col(2) = r.col(2);
   } else {
-    out.rotation = fixed;
-    out.translation += q * fixed.col(2);
+    out.rotation = r;
+    out.translation += q * r.col(2);
   }
 }
 
-inline const Transform& parentPose(const Data& data, int i) {
-  static const Transform kBase = Transform::identity();
-  return i == 0 ? kBase : data.joint_pose[i - 1];
+// All placements first, in a loop without a carried dependency, so the trigonometry
+// of every joint overlaps instead of stalling the chain of pose products.
+[[gnu::always_inline]] inline void jointPlacements(const Model& model, Data& data, ConstVectorRef q,
+                                                   int count) {
+  for (int i = 0; i < count; ++i) jointPlacement(model.joints[i], q[i], data.joint_placement[i]);
+}
+
+// Pose of joint i in the base frame from its parent's pose and its placement.
+[[gnu::always_inline]] inline void composeJointPose(const Transform& parent,
+                                                    const Transform& placement, Transform& out) {
+  out.rotation.noalias() = parent.rotation * placement.rotation;
+  out.translation.noalias() = parent.translation + parent.rotation * placement.translation;
+}
+
+// Placements and base-frame poses of joints 0..count-1.
+[[gnu::always_inline]] inline void jointPoses(const Model& model, Data& data, ConstVectorRef q,
+                                              int count) {
+  jointPlacements(model, data, q, count);
+  if (count > 0) data.joint_pose[0] = data.joint_placement[0];
+  for (int i = 1; i < count; ++i) {
+    composeJointPose(data.joint_pose[i - 1], data.joint_placement[i], data.joint_pose[i]);
+  }
 }
 
 // Unit twist of joint i in the base frame about the base origin: (p x z, z) or (z, 0).

@@ -11,6 +11,7 @@ Data::Data(const Model& model) {
                                 " joints; crisp supports at most " + std::to_string(kMaxDof));
   }
   for (auto& pose : joint_pose) pose = Transform::identity();
+  for (auto& pose : joint_placement) pose = Transform::identity();
   for (auto* group : {&motion_subspace, &velocity, &acceleration, &force, &subspace_rate}) {
     for (auto& v : *group) v.setZero();
   }

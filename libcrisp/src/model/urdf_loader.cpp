@@ -2,15 +2,15 @@
 
 #include <tinyxml.h>
 
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
 #include <cerrno>
 #include <cmath>
-#include <console_bridge/console.h>
 #include <cstring>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
-#include <urdf_parser/urdf_parser.h>
 
 #include "inertia_checks.hpp"
 
@@ -47,14 +47,13 @@ class Builder {
   Model build(const std::string& base_name, const std::string& ee_name);
 
  private:
-  [[noreturn]] void fail(const std::string& what) const {
-    throw ModelError(source_ + ": " + what);
-  }
+  [[noreturn]] void fail(const std::string& what) const { throw ModelError(source_ + ": " + what); }
   // "file:line: link 'name'" (the line when the element was found).
   std::string where(const char* kind, const std::map<std::string, int>& rows,
                     const std::string& name) const {
     std::string out = source_;
-    if (auto it = rows.find(name); it != rows.end()) out.append(":").append(std::to_string(it->second));
+    if (auto it = rows.find(name); it != rows.end())
+      out.append(":").append(std::to_string(it->second));
     out.append(": ").append(kind).append(" '").append(name).append("'");
     return out;
   }
@@ -77,8 +76,7 @@ class Builder {
 };
 
 Transform toTransform(const urdf::Pose& pose) {
-  const Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y,
-                             pose.rotation.z);
+  const Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
   return {q.normalized().toRotationMatrix(),
           Vector3d(pose.position.x, pose.position.y, pose.position.z)};
 }
@@ -95,9 +93,12 @@ bool isMoving(int type) {
 
 const char* typeName(int type) {
   switch (type) {
-    case urdf::Joint::FLOATING: return "floating";
-    case urdf::Joint::PLANAR: return "planar";
-    default: return "unknown";
+    case urdf::Joint::FLOATING:
+      return "floating";
+    case urdf::Joint::PLANAR:
+      return "planar";
+    default:
+      return "unknown";
   }
 }
 
@@ -160,11 +161,12 @@ void Builder::visit(const urdf::Link& link, int owner, const Transform& link_in_
     const Transform origin = link_in_owner * toTransform(joint->parent_to_joint_origin_transform);
     if (joint->type == urdf::Joint::FLOATING || joint->type == urdf::Joint::PLANAR) {
       throw ModelError(jointWhere(joint->name) + ": " + typeName(joint->type) +
-           " joints are not supported (crisp models fixed-base serial arms)");
+                       " joints are not supported (crisp models fixed-base serial arms)");
     }
     if (isMoving(joint->type) && child_on_chain) {
       Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
-      if (!(axis.norm() > 1e-9)) throw ModelError(jointWhere(joint->name) + ": axis must be non-zero");
+      if (!(axis.norm() > 1e-9))
+        throw ModelError(jointWhere(joint->name) + ": axis must be non-zero");
       axis.normalize();
       const Matrix3d align = alignZWith(axis);
       addJoint(*joint, origin * Transform{align, Vector3d::Zero()});
@@ -262,8 +264,8 @@ SourceLines checkXml(const std::string& xml, const std::string& source) {
   document.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (document.Error()) {
     throw ModelError(source + ":" + std::to_string(document.ErrorRow()) + ":" +
-                     std::to_string(document.ErrorCol()) + ": malformed XML: " +
-                     document.ErrorDesc());
+                     std::to_string(document.ErrorCol()) +
+                     ": malformed XML: " + document.ErrorDesc());
   }
   const TiXmlElement* robot = document.FirstChildElement("robot");
   if (robot == nullptr) throw ModelError(source + ": not a URDF: no <robot> element");
@@ -290,7 +292,8 @@ Model parseUrdfModel(const std::string& urdf_xml, const std::string& source,
     errors = console.errors();
   }
   if (!urdf) {
-    throw ModelError(source + ": invalid URDF: " + (errors.empty() ? "rejected by urdfdom" : errors));
+    throw ModelError(source +
+                     ": invalid URDF: " + (errors.empty() ? "rejected by urdfdom" : errors));
   }
   return Builder(source, std::move(lines), *urdf).build(base_frame, end_effector_frame);
 }

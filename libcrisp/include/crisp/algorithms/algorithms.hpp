@@ -14,9 +14,9 @@ namespace crisp {
 using ConstVectorRef = const Eigen::Ref<const Eigen::VectorXd>&;
 
 enum class ReferenceFrame {
-  kWorld,               // spatial twist of the frame, base axes, about the base origin
-  kLocal,               // twist of the frame origin, in the frame's own axes
-  kLocalWorldAligned,   // twist of the frame origin, in base axes
+  kWorld,              // spatial twist of the frame, base axes, about the base origin
+  kLocal,              // twist of the frame origin, in the frame's own axes
+  kLocalWorldAligned,  // twist of the frame origin, in base axes
 };
 
 // Fills data.joint_pose for every joint.
@@ -40,12 +40,11 @@ const VectorX& gravity(const Model& model, Data& data, ConstVectorRef q);
 // C(q, qd) qd: Coriolis and centrifugal torques.
 const VectorX& coriolis(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef qd);
 // C(q, qd) with C qd = coriolis() and dM/dt - 2 C skew-symmetric.
-const MatrixX& coriolisMatrix(const Model& model, Data& data, ConstVectorRef q,
-                              ConstVectorRef qd);
+const MatrixX& coriolisMatrix(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef qd);
 // Joint-space mass matrix M(q), full and symmetric, written to data.mass_matrix.
 const MatrixX& crba(const Model& model, Data& data, ConstVectorRef q);
 // qdd = M^-1 (tau - C qd - g), written to data.tau.
-const VectorX& forwardDynamics(const Model& model, Data& data, ConstVectorRef q,
-                               ConstVectorRef qd, ConstVectorRef tau);
+const VectorX& forwardDynamics(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef qd,
+                               ConstVectorRef tau);
 
 }  // namespace crisp

@@ -7,13 +7,16 @@
 
 namespace crisp {
 
-// Spatial quantities are in the base frame, about the base origin, ordered
-// (linear, angular) as in Pinocchio.
+// Spatial vectors are ordered (linear, angular) as in Pinocchio. Each algorithm
+// documents which frame its scratch uses: the recursive Newton-Euler passes work in
+// each joint's own frame, the others in the base frame about the base origin.
 struct Data {
   explicit Data(const Model& model);
 
   // Forward kinematics: pose of each joint frame in the base frame.
   std::array<Transform, kMaxDof> joint_pose;
+  // Pose of each joint frame in its parent joint's frame at the current q.
+  std::array<Transform, kMaxDof> joint_placement;
   // Per-joint scratch of the dynamics passes.
   std::array<Vector6, kMaxDof> motion_subspace;  // S_i (world), unit twist of joint i
   std::array<Vector6, kMaxDof> velocity;         // v_i

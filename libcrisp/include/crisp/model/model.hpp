@@ -21,7 +21,7 @@ namespace crisp {
 enum class JointType { kRevolute, kPrismatic };
 
 struct JointLimits {
-  double lower = 0.0;     // rad or m; meaningless when continuous
+  double lower = 0.0;  // rad or m; meaningless when continuous
   double upper = 0.0;
   double velocity = 0.0;  // rad/s or m/s, 0 = not given
   double effort = 0.0;    // Nm or N, 0 = not given
@@ -30,15 +30,15 @@ struct JointLimits {
 
 struct BodyInertia {
   double mass = 0.0;
-  Vector3d com = Vector3d::Zero();               // in the joint frame
-  Matrix3d inertia_com = Matrix3d::Zero();       // about the com, joint-frame axes
+  Vector3d com = Vector3d::Zero();          // in the joint frame
+  Matrix3d inertia_com = Matrix3d::Zero();  // about the com, joint-frame axes
 };
 
 struct Joint {
   std::string name;
   std::string child_link;  // URDF link moved by this joint
   JointType type = JointType::kRevolute;
-  Transform placement;     // in the parent joint's frame at q = 0
+  Transform placement;  // in the parent joint's frame at q = 0
   JointLimits limits;
   BodyInertia body;
 };
@@ -52,14 +52,14 @@ struct Frame {
 
 struct Model {
   std::string name;
-  std::string source;            // file the model was built from
+  std::string source;  // file the model was built from
   std::string base_frame;
   std::string end_effector_frame;
-  std::vector<Joint> joints;     // base to end effector
-  std::vector<Frame> frames;     // every link of the chain, joint frames, extra links
+  std::vector<Joint> joints;               // base to end effector
+  std::vector<Frame> frames;               // every link of the chain, joint frames, extra links
   std::vector<std::string> locked_joints;  // movable joints off the chain, held at 0
   Vector3d gravity{0.0, 0.0, -9.81};
-  int end_effector = -1;         // index into frames
+  int end_effector = -1;  // index into frames
 
   int dof() const { return static_cast<int>(joints.size()); }
   // Index of a frame by name, -1 when absent.
