@@ -22,11 +22,16 @@ const MatrixX& crba(const Model& model, Data& data, ConstVectorRef q) {
   }
   data.mass_matrix.resize(n, n);
   for (int j = 0; j < n; ++j) {
-    const Vector6 momentum =
-        detail::applyInertia(data.composite_mass[j], data.composite_first_moment[j],
-                             data.composite_rotational_inertia[j], data.motion_subspace[j]);
+    // Momentum of the composite body j moving with the unit twist of joint j, kept in
+    // two 3-vectors: a packed 6-vector temporary costs a store-forwarding stall here.
+    const Vector3d v = data.motion_subspace[j].head<3>();
+    const Vector3d w = data.motion_subspace[j].tail<3>();
+    const Vector3d& h = data.composite_first_moment[j];
+    const Vector3d linear = data.composite_mass[j] * v + w.cross(h);
+    const Vector3d angular = data.composite_rotational_inertia[j] * w + h.cross(v);
     for (int i = 0; i <= j; ++i) {
-      const double mij = data.motion_subspace[i].dot(momentum);
+      const Vector6& si = data.motion_subspace[i];
+      const double mij = si.head<3>().dot(linear) + si.tail<3>().dot(angular);
       data.mass_matrix(i, j) = mij;
       data.mass_matrix(j, i) = mij;
     }
