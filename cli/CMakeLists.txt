@@ -8,18 +8,12 @@ endif()
 configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp @ONLY)
 
 # Every subcommand, as a library so tests can reach them; the binary is main() alone.
-add_library(crisp_cli STATIC
-  src/common.cpp
-  src/robot_catalog.cpp
-  src/command_robots.cpp
-  src/command_info.cpp
-  src/command_dynamics.cpp
-  src/command_validate_dynamics.cpp
-  src/command_bench.cpp
-)
+file(GLOB CRISP_CLI_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+list(REMOVE_ITEM CRISP_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
+add_library(crisp_cli STATIC ${CRISP_CLI_SOURCES})
 target_include_directories(crisp_cli PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(crisp_cli PRIVATE CRISP_SOURCE_DATA_DIR="${CRISP_SOURCE_DATA_DIR}")
-target_link_libraries(crisp_cli PUBLIC crisp::core crisp::sim CLI11::CLI11 yaml-cpp fmt::fmt
+target_link_libraries(crisp_cli PUBLIC crisp::core crisp::control crisp::presets crisp::sim CLI11::CLI11 yaml-cpp fmt::fmt
                                        nlohmann_json::nlohmann_json benchmark::benchmark)
 
 add_executable(crisp src/main.cpp)

@@ -24,3 +24,17 @@ if(CRISP_NATIVE)
   target_compile_options(crisp_core PUBLIC -march=native)
 endif()
 set_target_properties(crisp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The control law (libcrisp/control): one file per term, and the controller.
+file(GLOB CRISP_CONTROL_SOURCES CONFIGURE_DEPENDS src/control/*.cpp)
+add_library(crisp_control ${CRISP_CONTROL_SOURCES})
+add_library(crisp::control ALIAS crisp_control)
+target_link_libraries(crisp_control PUBLIC crisp::core)
+set_target_properties(crisp_control PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Controller presets from YAML (CRISP's ROS 2 parameter files and flat dotted files).
+file(GLOB CRISP_PRESET_SOURCES CONFIGURE_DEPENDS src/presets/*.cpp)
+add_library(crisp_presets ${CRISP_PRESET_SOURCES})
+add_library(crisp::presets ALIAS crisp_presets)
+target_link_libraries(crisp_presets PUBLIC crisp::control PRIVATE yaml-cpp)
+set_target_properties(crisp_presets PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -31,3 +31,7 @@ add_dependencies(test_cli crisp)
 add_test(NAME man_pages COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_man_pages.sh
                                 ${CMAKE_SOURCE_DIR}/man $<TARGET_FILE:crisp>)
 set_tests_properties(man_pages PROPERTIES LABELS unit)
+
+add_subdirectory(control)
+add_subdirectory(presets)
+add_subdirectory(loop)

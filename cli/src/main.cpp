@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   addDynamicsCommand(app, exit_code);
   addValidateDynamicsCommand(app, exit_code);
   addBenchCommand(app, exit_code);
+  addRunCommand(app, exit_code);
   app.parse_complete_callback([&] {
     if (!data_dir.empty()) setDataDirectoryOverride(data_dir);
   });

@@ -1,0 +1,92 @@
+#pragma once
+// The CRISP controller: tau = tau_task + tau_nullspace + tau_joint_limits + tau_gravity
+// + tau_coriolis + tau_friction + tau_wrench (+ feedback), then the safety stage.
+//
+// configure() may allocate and throws ParameterError with the parameter name; update()
+// runs every tick: no heap, no throw, no I/O.
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+
+#include "crisp/control/parameters.hpp"
+#include "crisp/model/data.hpp"
+#include "crisp/model/model.hpp"
+
+namespace crisp::control {
+
+class ParameterError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// What the robot measured this tick.
+struct RobotState {
+  VectorX q;                         // rad
+  VectorX qd;                        // rad/s
+  VectorX tau_measured;              // Nm, measured joint torque (may be empty)
+  Vector6 wrench = Vector6::Zero();  // measured end-effector wrench (F/T sensor), base frame
+  bool has_wrench = false;
+};
+
+// The newest targets (from a policy, teleop or a script).
+struct Targets {
+  Transform pose;                       // end-effector target in the base frame
+  VectorX q;                            // nullspace / joint target (size dof)
+  VectorX qd;                           // joint velocity target (size dof, zero by default)
+  Vector6 wrench = Vector6::Zero();     // target wrench, in the task frame (base or end effector)
+  Vector6 stiffness = Vector6::Zero();  // variable stiffness target (x y z rx ry rz)
+  bool has_stiffness = false;
+  // Leader side of teleoperation: the follower's external torque or wrench.
+  VectorX feedback_torque;
+  Vector6 feedback_wrench = Vector6::Zero();
+};
+
+// Why a tick's output is not the control law's.
+enum ControllerFlag : std::uint32_t {
+  kFlagNone = 0,
+  kFlagInvalidState = 1u << 0,    // NaN/Inf in q, qd or measured torque: previous torque held
+  kFlagInvalidTarget = 1u << 1,   // NaN/Inf in a target: previous torque held
+  kFlagTorqueClamped = 1u << 2,   // a joint hit its torque limit
+  kFlagRateLimited = 1u << 3,     // the torque-rate limit was active
+  kFlagErrorClipped = 1u << 4,    // the pose error was clipped
+  kFlagNearJointLimit = 1u << 5,  // the joint-limit barrier is active
+};
+
+struct ControllerOutput {
+  VectorX tau;                           // commanded joint torque (Nm)
+  Vector6 pose_error = Vector6::Zero();  // task error after clipping (task frame)
+  Transform end_effector_pose;           // measured, base frame
+  Transform filtered_target;             // the target the task law tracked this tick
+  std::uint32_t flags = kFlagNone;
+};
+
+class Controller {
+ public:
+  Controller();
+  ~Controller();
+  Controller(Controller&&) noexcept;
+  Controller& operator=(Controller&&) noexcept;
+
+  // Validates parameters against the model (sizes, ranges) and sizes every buffer.
+  void configure(const Model& model, const ControllerParameters& parameters);
+  // New parameters between ticks (validated here, outside the tick); bumpless: the
+  // torque-rate limit still bounds the change of the next output.
+  void setParameters(const ControllerParameters& parameters);
+  const ControllerParameters& parameters() const;
+  // Starts filters and the rate limiter from this state (targets = current pose).
+  void reset(const RobotState& state);
+  // One tick. dt in seconds.
+  const ControllerOutput& update(const RobotState& state, const Targets& targets,
+                                 double dt) noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Throws ParameterError naming the parameter and the expected range.
+void validateParameters(const ControllerParameters& parameters, const Model& model);
+// Defaults of the original, sized for this model (nullspace vectors, torque limits).
+ControllerParameters defaultParameters(const Model& model);
+
+}  // namespace crisp::control

@@ -1,0 +1,1 @@
+#include "crisp/control/controller.hpp"

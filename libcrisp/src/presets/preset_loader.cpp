@@ -1,0 +1,1 @@
+// presets loader: filled in by its owner

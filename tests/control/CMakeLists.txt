@@ -1,0 +1,1 @@
+# tests of control: filled in by their owner

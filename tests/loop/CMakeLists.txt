@@ -1,0 +1,1 @@
+# tests of loop: filled in by their owner

@@ -1,0 +1,1 @@
+# tests of presets: filled in by their owner
