@@ -35,6 +35,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
 
 # Where the crisp binary finds robot descriptions when run from the build tree.
 set(CRISP_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/datasets")

@@ -1,12 +1,11 @@
 # Reference engines (Bullet, MuJoCo) for cross-validation, and the MuJoCo plant.
-add_library(crisp_sim
-  src/bullet_reference.cpp
-  src/mujoco_reference.cpp
-)
+file(GLOB CRISP_SIM_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+add_library(crisp_sim ${CRISP_SIM_SOURCES})
 add_library(crisp::sim ALIAS crisp_sim)
 target_include_directories(crisp_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # Bullet's config gives old-style variables only; its double-precision ABI needs the define.
 target_include_directories(crisp_sim SYSTEM PRIVATE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
 target_compile_definitions(crisp_sim PRIVATE BT_USE_DOUBLE_PRECISION)
 target_link_directories(crisp_sim PRIVATE ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS})
-target_link_libraries(crisp_sim PUBLIC crisp::core mujoco::mujoco PRIVATE ${BULLET_LIBRARIES})
+target_link_libraries(crisp_sim PUBLIC crisp::core crisp::backend crisp::control mujoco::mujoco
+                          PRIVATE ${BULLET_LIBRARIES})

@@ -1,0 +1,48 @@
+#pragma once
+// What the real-time loop drives: a simulated plant or real actuators. read() and
+// write() run inside the tick: no heap, no throw, no blocking beyond the tick's
+// deadline; failures are status codes the loop turns into faults.
+#include <cstdint>
+#include <string>
+
+#include "crisp/model/types.hpp"
+
+namespace crisp::loop {
+
+enum class BackendStatus : std::uint8_t {
+  kOk,
+  kTimeout,        // no answer in time (a silent bus, a stalled simulator)
+  kError,          // the device reported an error
+  kDisconnected,
+};
+
+struct BackendState {
+  double time = 0.0;       // backend time (s): simulation time or a monotonic clock
+  VectorX q;               // rad
+  VectorX qd;              // rad/s
+  VectorX tau_measured;    // measured joint torque (Nm)
+  VectorX tau_external;    // external torque estimate (Nm), empty if unknown
+  Vector6 wrench = Vector6::Zero();  // end-effector wrench from an F/T sensor or estimate
+  bool has_wrench = false;
+};
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual std::string name() const = 0;
+  virtual int dof() const = 0;
+  // Outside the loop: connect, check, enable. Throws with a clear message.
+  virtual void start(const BackendState& initial) = 0;
+  virtual BackendStatus read(BackendState& state) noexcept = 0;
+  // Commands the torque for the next period; a simulator advances by one period here.
+  virtual BackendStatus write(const VectorX& tau) noexcept = 0;
+  // Safe stop: zero torque, release the device. Must not throw.
+  virtual void stop() noexcept = 0;
+  // True when the backend keeps time itself (a simulator run as fast as possible):
+  // the loop then does not sleep between ticks.
+  virtual bool freeRunning() const { return false; }
+  // Why the last call failed, for the fault report (not called in the tick).
+  virtual std::string lastError() const { return {}; }
+};
+
+}  // namespace crisp::loop

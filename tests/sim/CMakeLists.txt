@@ -1,0 +1,1 @@
+# tests of the MuJoCo plant: filled in by their owner
