@@ -13,9 +13,10 @@ list(REMOVE_ITEM CRISP_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
 add_library(crisp_cli STATIC ${CRISP_CLI_SOURCES})
 target_include_directories(crisp_cli PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(crisp_cli PRIVATE CRISP_SOURCE_DATA_DIR="${CRISP_SOURCE_DATA_DIR}")
-target_link_libraries(crisp_cli PUBLIC crisp::core crisp::control crisp::presets crisp::sim CLI11::CLI11 yaml-cpp fmt::fmt
+target_link_libraries(crisp_cli PUBLIC crisp::core crisp::control crisp::presets crisp::sim crisp::loop CLI11::CLI11 yaml-cpp fmt::fmt
                                        nlohmann_json::nlohmann_json benchmark::benchmark)
 
 add_executable(crisp src/main.cpp)
 target_link_libraries(crisp PRIVATE crisp_cli)
 set_target_properties(crisp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_link_libraries(crisp_cli PUBLIC crisp::identify)

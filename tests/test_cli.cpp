@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -43,7 +44,10 @@ TEST(Cli, RobotsListsTheFourDescriptions) {
     EXPECT_EQ(robot["dof"], 7);
     EXPECT_FALSE(robot["description"].get<std::string>().empty());
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"fr3", "gen3", "iiwa14", "panda"}));
+  for (const char* expected : {"fr3", "gen3", "iiwa14", "panda"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
+  }
+  EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
 }
 
 TEST(Cli, DynamicsMatchesPublishedGravityAndHasEveryKey) {
@@ -148,7 +152,7 @@ TEST(Cli, BadUsageExitsTwoWithAClearMessage) {
   run = crisp("info --robot nosuch");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.out.find("unknown robot 'nosuch'"), std::string::npos) << run.out;
-  EXPECT_NE(run.out.find("fr3, gen3, iiwa14, panda"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("known robots: fr3, "), std::string::npos) << run.out;
   run = crisp("info");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.out.find("--robot NAME"), std::string::npos) << run.out;

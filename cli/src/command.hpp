@@ -25,6 +25,8 @@ void addBenchCommand(CLI::App& app, int& exit_code);
 void addBenchDynamicsCommand(CLI::App& bench, int& exit_code);
 void addBenchControllersCommand(CLI::App& bench, int& exit_code);
 void addRunCommand(CLI::App& app, int& exit_code);
+void addIdentifyFrictionCommand(CLI::App&, int&);
+void addExciteCommand(CLI::App&, int&);
 
 // Parses "v1,v2,...,vn" (n given) for options such as --q.
 std::vector<double> parseVector(const std::string& text, std::size_t expected, const char* option);

@@ -1,14 +1,617 @@
-// crisp run: placeholder until the loop issue fills it in.
+// crisp run: the controller in its real-time loop, on the MuJoCo plant, tracking a held
+// pose, scripted targets, a demo pattern or targets streamed on stdin; with a log CSV,
+// a live status line and a summary of tracking and loop timing.
+#include <fmt/core.h>
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <thread>
+
 #include "command.hpp"
+#include "crisp/algorithms/algorithms.hpp"
+#include "crisp/control/controller.hpp"
+#include "crisp/loop/control_loop.hpp"
+#include "crisp/loop/log_writer.hpp"
+#include "crisp/loop/target_schedule.hpp"
+#include "crisp/loop/target_stream.hpp"
+#include "crisp/presets/presets.hpp"
+#include "crisp/sim/mujoco_plant.hpp"
+#include "robot_catalog.hpp"
 
 namespace crisp::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// The signal handler only sets this flag; the main thread stops the loop.
+std::atomic<bool> g_stop_requested{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+extern "C" void onStopSignal(int) { g_stop_requested.store(true); }
+
+struct RunOptions {
+  RobotSelection robot;
+  std::string backend = "sim";
+  std::string preset;
+  std::string config;
+  double duration = 0.0;
+  std::string targets;
+  std::string demo;
+  double target_rate = 10.0;
+  std::string log;
+  bool json = false;
+  std::string realtime;
+  int priority = 80;
+  int cpu = -1;
+  bool fast = false;
+  double rate = 1000.0;
+  std::string watchdog;
+  double stop_after_fault = 1.0;
+  double limit_margin = 0.05;
+  double payload = 0.0;
+  std::string scene = "none";
+  bool no_plant_friction = false;
+  unsigned seed = 1;
+  bool no_status = false;
+};
+
+// "0.5" (every kind) or "pose=0.2,joint=0.5,wrench=0.1,stiffness=1" (the kinds named).
+loop::WatchdogConfig parseWatchdog(const std::string& text) {
+  loop::WatchdogConfig config;
+  if (text.empty()) return config;
+  const auto seconds = [&](const std::string& value) {
+    try {
+      std::size_t used = 0;
+      const double s = std::stod(value, &used);
+      if (used == value.size() && std::isfinite(s) && s >= 0.0) return s;
+    } catch (const std::exception&) {
+    }
+    throw UsageError("--watchdog: '" + value + "' is not a timeout in seconds (>= 0; 0: off)");
+  };
+  if (text.find('=') == std::string::npos) {
+    config.timeout_s.fill(seconds(text));
+    return config;
+  }
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    const auto equals = item.find('=');
+    const std::string kind = item.substr(0, equals);
+    int index = -1;
+    for (int k = 0; k < loop::kTargetKinds; ++k)
+      if (kind == loop::targetKindName(static_cast<loop::TargetKind>(k))) index = k;
+    if (equals == std::string::npos || index < 0)
+      throw UsageError("--watchdog: '" + item +
+                       "' is not KIND=SECONDS with KIND pose, joint, wrench or stiffness");
+    config.timeout_s[index] = seconds(item.substr(equals + 1));
+  }
+  return config;
+}
+
+struct Parameters {
+  presets::LoadedPreset preset;
+  std::string name;  // preset name, config path, or "defaults"
+};
+
+Parameters loadParameters(const RunOptions& options, const RobotDescription& robot,
+                          const Model& model) {
+  Parameters result;
+  if (!options.config.empty()) {
+    result.preset = presets::loadPresetFile(options.config, model);
+    result.name = options.config;
+    return result;
+  }
+  const fs::path presets_dir =
+      robot.preset_path.empty() ? fs::path() : fs::path(robot.preset_path).parent_path();
+  const bool shipped = !presets_dir.empty() && fs::is_directory(presets_dir / "presets");
+  if (!shipped) {
+    if (!options.preset.empty())
+      throw UsageError("--preset needs a robot with shipped presets (--robot NAME); for " +
+                       robot.name + " give --config FILE");
+    result.preset.parameters = control::defaultParameters(model);
+    result.preset.source = "defaults";
+    result.name = "defaults";
+    return result;
+  }
+  const std::string name = options.preset.empty() ? "cartesian_impedance" : options.preset;
+  const std::vector<std::string> known = presets::availablePresets(presets_dir.string());
+  if (std::find(known.begin(), known.end(), name) == known.end()) {
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    throw UsageError("unknown preset '" + name + "' for " + robot.name +
+                     "; available: " + (list.empty() ? "none" : list) + " (or --config FILE)");
+  }
+  result.preset = presets::loadRobotPreset(presets_dir.string(), name, model);
+  result.name = name;
+  return result;
+}
+
+VectorX homeConfiguration(const RobotDescription& robot, const Model& model) {
+  const int n = model.dof();
+  VectorX q = VectorX::Zero(n);
+  if (static_cast<int>(robot.home.size()) == n) {
+    for (int i = 0; i < n; ++i) q[i] = robot.home[i];
+    return q;
+  }
+  // No home given: zero, moved inside the limits.
+  for (int i = 0; i < n; ++i) {
+    const JointLimits& l = model.joints[i].limits;
+    if (!l.continuous && l.upper > l.lower) q[i] = std::clamp(0.0, l.lower, l.upper);
+  }
+  return q;
+}
+
+sim::PlantOptions plantOptions(const RunOptions& options, const RobotDescription& robot,
+                               const Model& model, const VectorX& home) {
+  const int n = model.dof();
+  sim::PlantOptions plant;
+  plant.period = 1.0 / options.rate;
+  plant.firmware_gravity_compensation = robot.firmware_gravity_compensation;
+  plant.friction = !options.no_plant_friction && !robot.friction_fp1.empty();
+  if (plant.friction) {
+    const auto vector = [n](const std::vector<double>& v) {
+      return VectorX(Eigen::Map<const Eigen::VectorXd>(v.data(), n));
+    };
+    plant.true_friction.fp1 = vector(robot.friction_fp1);
+    plant.true_friction.fp2 = vector(robot.friction_fp2);
+    plant.true_friction.fp3 = vector(robot.friction_fp3);
+  }
+  plant.payload_mass = options.payload;
+  plant.scene = options.scene;
+  plant.home = home;
+  plant.seed = options.seed;
+  plant.free_running = options.fast;
+  return plant;
+}
+
+loop::SafetyConfig safetyConfig(const RunOptions& options, const RobotDescription& robot,
+                                const Model& model) {
+  loop::SafetyConfig safety;
+  safety.safe_state = robot.safe_state == "zero_torque" ? loop::SafeState::kZeroTorque
+                                                        : loop::SafeState::kJointDamping;
+  if (safety.safe_state == loop::SafeState::kJointDamping) {
+    if (static_cast<int>(robot.safe_damping.size()) == model.dof()) {
+      safety.safe_damping =
+          Eigen::Map<const Eigen::VectorXd>(robot.safe_damping.data(), model.dof());
+    } else {
+      // No preset value (e.g. --urdf): 1 Nm s/rad per joint, gentle on any arm.
+      safety.safe_damping = VectorX::Constant(model.dof(), 1.0);
+    }
+  }
+  safety.joint_limit_margin = options.limit_margin;
+  return safety;
+}
+
+// Blocks SIGINT and SIGTERM in the threads created while it lives (they inherit the mask),
+// so that only the main thread takes them.
+class SignalsBlocked {
+ public:
+  SignalsBlocked() {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set, &previous_);
+  }
+  ~SignalsBlocked() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+
+ private:
+  sigset_t previous_;
+};
+
+void installStopHandlers() {
+  struct sigaction action {};
+  action.sa_handler = onStopSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;  // a second Ctrl-C ends the process the usual way
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+std::string flagsText(std::uint32_t flags) {
+  std::string text;
+  if (flags & loop::kLoopFlagFault) text += " [SAFE STATE]";
+  if (flags & loop::kLoopFlagWatchdogPose) text += " [hold pose]";
+  if (flags & loop::kLoopFlagWatchdogJoint) text += " [hold joints]";
+  if (flags & control::kFlagTorqueClamped) text += " [torque limit]";
+  if (flags & control::kFlagErrorClipped) text += " [error clipped]";
+  return text;
+}
+
+void printStatusLine(const loop::TickRecord& r) {
+  double tau_max = 0.0;
+  for (int i = 0; i < r.dof; ++i) tau_max = std::max(tau_max, std::abs(r.tau_cmd[i]));
+  fmt::print(stderr,
+             "\r  t {:8.3f} s   error {:7.2f} mm {:7.4f} rad   |tau_cmd| {:6.2f} Nm{}\x1b[K", r.t,
+             r.position_error * 1e3, r.rotation_error, tau_max, flagsText(r.flags));
+  std::fflush(stderr);
+}
+
+json percentiles(const loop::LatencyHistogram& histogram) {
+  const loop::LatencyHistogram::Summary s = histogram.summary();
+  return {{"p50", s.p50_us}, {"p99", s.p99_us},   {"p999", s.p999_us},
+          {"max", s.max_us}, {"mean", s.mean_us}, {"count", histogram.count()}};
+}
+
+const char* realtimeModeName(loop::RealtimeMode mode) {
+  switch (mode) {
+    case loop::RealtimeMode::kOff:
+      return "off";
+    case loop::RealtimeMode::kTry:
+      return "try";
+    case loop::RealtimeMode::kRequire:
+      return "require";
+  }
+  return "off";
+}
+
+struct RunOutcome {
+  std::string robot, backend, preset, targets, stopped_by, input_error, log_path;
+  double rate = 0.0;
+  bool fast = false;
+  std::uint64_t log_rows = 0;
+  loop::RealtimeReport realtime;
+};
+
+json summaryJson(const RunOutcome& run, const loop::ControlLoop& loop, const Model& model,
+                 double margin) {
+  const loop::LoopStatistics& s = loop.statistics();
+  const double duration = static_cast<double>(s.ticks) * s.period_s;
+  json tracking = {{"position_rms_m", s.tracking.positionRms()},
+                   {"position_max_m", s.tracking.position_max},
+                   {"rotation_rms_rad", s.tracking.rotationRms()},
+                   {"rotation_max_rad", s.tracking.rotation_max},
+                   {"samples", s.tracking.samples}};
+  if (s.tracking.joint_samples > 0) {
+    tracking["joint_rms_rad"] = s.tracking.jointRms();
+    tracking["joint_max_rad"] = s.tracking.joint_max;
+  }
+  json faults = json::array();
+  for (int i = 0; i < s.fault_count; ++i) {
+    const loop::FaultEvent& f = s.faults[i];
+    faults.push_back({{"reason", loop::faultReasonName(f.reason)},
+                      {"tick", f.tick},
+                      {"t", f.t},
+                      {"detail", loop::describeFault(f, model, margin)}});
+  }
+  json watchdog = json::object();
+  for (int k = 0; k < loop::kTargetKinds; ++k)
+    watchdog[loop::targetKindName(static_cast<loop::TargetKind>(k))] = s.watchdog_events[k];
+  json realtime = {{"mode", realtimeModeName(run.realtime.mode)},
+                   {"sched_fifo", run.realtime.fifo},
+                   {"priority", run.realtime.priority},
+                   {"memory_locked", run.realtime.memory_locked},
+                   {"cpu", run.realtime.cpu},
+                   {"problems", run.realtime.problems}};
+  json result = {
+      {"robot", run.robot},
+      {"backend", run.backend},
+      {"preset", run.preset},
+      {"targets", run.targets},
+      {"rate_hz", run.rate},
+      {"fast", run.fast},
+      {"ticks", s.ticks},
+      {"duration_s", duration},
+      {"wall_time_s", s.wall_time_s},
+      {"speed", s.wall_time_s > 0.0 ? duration / s.wall_time_s : 0.0},
+      {"stopped_by", run.stopped_by},
+      {"tracking", tracking},
+      {"loop",
+       {{"wakeup_latency_us", percentiles(s.wakeup_latency)},
+        {"compute_us", percentiles(s.compute_time)},
+        {"overruns", s.overruns},
+        {"missed_ticks", s.missed_ticks},
+        {"free_running", s.free_running}}},
+      {"max_torque_step_nm", s.max_torque_step},
+      {"watchdog", watchdog},
+      {"faults", faults},
+      {"ring_drops", s.ring_drops},
+      {"log",
+       run.log_path.empty() ? json(nullptr) : json{{"path", run.log_path}, {"rows", run.log_rows}}},
+      {"parameter_changes", s.parameter_swaps},
+      {"backend_not_ok_ticks", s.backend_not_ok_ticks},
+      {"realtime", realtime},
+  };
+  if (!run.input_error.empty()) result["input_error"] = run.input_error;
+  return result;
+}
+
+void printSummary(const json& j) {
+  const json& t = j["tracking"];
+  const json& w = j["loop"]["wakeup_latency_us"];
+  const json& c = j["loop"]["compute_us"];
+  fmt::print("crisp run: {} on {} ({}), preset {}, {} Hz\n", j["robot"].get<std::string>(),
+             j["backend"].get<std::string>(),
+             j["fast"].get<bool>() ? "as fast as possible" : "real time",
+             j["preset"].get<std::string>(), j["rate_hz"].get<double>());
+  fmt::print(
+      "  ticks      {} ({:.3f} s simulated, {:.3f} s wall, {:.1f}x real time), stopped by {}\n",
+      j["ticks"].get<std::uint64_t>(), j["duration_s"].get<double>(),
+      j["wall_time_s"].get<double>(), j["speed"].get<double>(), j["stopped_by"].get<std::string>());
+  fmt::print(
+      "  tracking   position rms {:.3f} mm, max {:.3f} mm; rotation rms {:.4f} rad, max {:.4f} rad"
+      " (targets: {})\n",
+      t["position_rms_m"].get<double>() * 1e3, t["position_max_m"].get<double>() * 1e3,
+      t["rotation_rms_rad"].get<double>(), t["rotation_max_rad"].get<double>(),
+      j["targets"].get<std::string>());
+  if (t.contains("joint_rms_rad"))
+    fmt::print("             joints rms {:.4f} rad, max {:.4f} rad\n",
+               t["joint_rms_rad"].get<double>(), t["joint_max_rad"].get<double>());
+  if (!j["loop"]["free_running"].get<bool>()) {
+    fmt::print("  wake-up    p50 {:.1f} us, p99 {:.1f} us, p99.9 {:.1f} us, max {:.1f} us\n",
+               w["p50"].get<double>(), w["p99"].get<double>(), w["p999"].get<double>(),
+               w["max"].get<double>());
+  }
+  fmt::print("  compute    p50 {:.1f} us, p99 {:.1f} us, p99.9 {:.1f} us, max {:.1f} us\n",
+             c["p50"].get<double>(), c["p99"].get<double>(), c["p999"].get<double>(),
+             c["max"].get<double>());
+  fmt::print("  overruns   {} (missed ticks {}); max torque step {:.3f} Nm per tick\n",
+             j["loop"]["overruns"].get<std::uint64_t>(),
+             j["loop"]["missed_ticks"].get<std::uint64_t>(), j["max_torque_step_nm"].get<double>());
+  std::string watchdog;
+  for (const auto& [kind, count] : j["watchdog"].items())
+    if (count.get<std::uint64_t>() > 0)
+      watchdog +=
+          fmt::format("{}{} {}", watchdog.empty() ? "" : ", ", kind, count.get<std::uint64_t>());
+  fmt::print("  watchdog   {}\n", watchdog.empty() ? "no hold" : watchdog + " hold(s)");
+  if (j["faults"].empty()) {
+    fmt::print("  faults     none\n");
+  } else {
+    for (const json& f : j["faults"])
+      fmt::print("  FAULT      {} at tick {} ({:.3f} s): {}\n", f["reason"].get<std::string>(),
+                 f["tick"].get<std::uint64_t>(), f["t"].get<double>(),
+                 f["detail"].get<std::string>());
+  }
+  if (j.contains("input_error"))
+    fmt::print("  input      {}\n", j["input_error"].get<std::string>());
+  if (!j["log"].is_null())
+    fmt::print("  log        {}: {} rows, {} dropped\n", j["log"]["path"].get<std::string>(),
+               j["log"]["rows"].get<std::uint64_t>(), j["ring_drops"].get<std::uint64_t>());
+  const json& rt = j["realtime"];
+  if (rt["mode"] != "off") {
+    fmt::print("  realtime   SCHED_FIFO {}, memory {}, CPU {}\n",
+               rt["sched_fifo"].get<bool>() ? fmt::format("priority {}", rt["priority"].get<int>())
+                                            : "refused",
+               rt["memory_locked"].get<bool>() ? "locked" : "not locked",
+               rt["cpu"].get<int>() >= 0 ? std::to_string(rt["cpu"].get<int>()) : "any");
+  }
+}
+
+void validateOptions(const RunOptions& o) {
+  if (o.backend != "sim")
+    throw UsageError("--backend: unknown backend '" + o.backend + "'; available: sim");
+  if (!(o.rate >= 100.0 && o.rate <= 10000.0))
+    throw UsageError("--rate must be within 100..10000 Hz, got " + fmt::format("{}", o.rate));
+  if (!(o.duration >= 0.0) || !std::isfinite(o.duration))
+    throw UsageError("--duration must be >= 0 s (0: until Ctrl-C)");
+  if (!(o.target_rate > 0.0 && o.target_rate <= o.rate))
+    throw UsageError("--target-rate must be within (0, --rate] Hz, got " +
+                     fmt::format("{}", o.target_rate));
+  if (o.priority < 1 || o.priority > 99) throw UsageError("--priority must be within 1..99");
+  const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+  if (o.cpu >= cpus)
+    throw UsageError("--cpu " + std::to_string(o.cpu) + ": this machine has CPUs 0.." +
+                     std::to_string(cpus - 1));
+  if (!(o.stop_after_fault >= 0.0)) throw UsageError("--stop-after-fault must be >= 0 s");
+  if (!(o.limit_margin >= 0.0)) throw UsageError("--limit-margin must be >= 0 rad");
+  if (!(o.payload >= 0.0)) throw UsageError("--payload must be >= 0 kg");
+}
+
+int runCommand(const RunOptions& options) {
+  validateOptions(options);
+  const RobotDescription robot = options.robot.resolve();
+  const Model model = robot.loadModel();
+  const int n = model.dof();
+  if (robot.mjcf_path.empty())
+    throw UsageError("the sim backend needs a MuJoCo model of " + robot.name +
+                     ": give --mjcf FILE");
+  const loop::WatchdogConfig watchdog = parseWatchdog(options.watchdog);
+  const loop::RealtimeMode realtime_mode = options.realtime.empty() ? loop::RealtimeMode::kOff
+                                           : options.realtime == "require"
+                                               ? loop::RealtimeMode::kRequire
+                                               : loop::RealtimeMode::kTry;
+
+  // Everything that can be wrong is checked before the loop starts.
+  const Parameters parameters = loadParameters(options, robot, model);
+  control::Controller controller;
+  controller.configure(model, parameters.preset.parameters);
+  const VectorX home = homeConfiguration(robot, model);
+  sim::MujocoPlant plant(robot.mjcf_path, model, plantOptions(options, robot, model, home));
+  loop::BackendState initial;
+  initial.q = home;
+  initial.qd = VectorX::Zero(n);
+  plant.start(initial);
+
+  std::optional<loop::TargetSchedule> schedule;
+  std::string targets_name = "hold the start pose";
+  Data data(model);
+  const Transform start_pose = framePose(model, data, home, model.end_effector);
+  if (!options.demo.empty()) {
+    try {
+      schedule = loop::demoSchedule(options.demo, start_pose, options.target_rate);
+    } catch (const loop::TargetError& e) {
+      throw UsageError(std::string("--demo: ") + e.what());
+    }
+    targets_name = fmt::format("demo {} at {} Hz", options.demo, options.target_rate);
+  } else if (!options.targets.empty() && options.targets != "-") {
+    schedule = loop::loadTargetCsv(options.targets, model);
+    targets_name = options.targets;
+  } else if (options.targets == "-") {
+    targets_name = "stdin";
+  }
+  double duration = options.duration;
+  if (duration == 0.0 && schedule && options.demo.empty())
+    duration = schedule->lastTime() + 2.0;  // a file's script ends, then 2 s to settle
+
+  loop::ControllerLaw law(controller);
+  loop::LoopConfig config;
+  config.rate_hz = options.rate;
+  config.max_ticks = static_cast<std::uint64_t>(std::llround(duration * options.rate));
+  config.watchdog = watchdog;
+  config.safety = safetyConfig(options, robot, model);
+  config.realtime.mode = realtime_mode;
+  config.realtime.priority = options.priority;
+  config.realtime.cpu = options.cpu;
+  config.stop_after_fault_s = options.stop_after_fault;
+  config.log_capacity = options.log.empty() ? 0 : (1u << 14);
+  config.wait_for_log_space = options.fast;
+  config.schedule = schedule ? &*schedule : nullptr;
+  loop::ControlLoop loop(model, plant, law, config);
+
+  std::unique_ptr<loop::LogWriter> writer;
+  if (!options.log.empty())
+    writer = std::make_unique<loop::LogWriter>(options.log, n, *loop.logRing());
+
+  // Parameters from stdin: applied to a copy of the preset, validated, then published.
+  presets::LoadedPreset live = parameters.preset;
+  auto set_parameter = [&live, &model, &loop](const std::string& key, const std::string& value) {
+    try {
+      presets::setParameter(live, key, value, model);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    loop.publishParameters(live.parameters);
+    return std::string();
+  };
+  std::unique_ptr<loop::TargetStream> stream;
+  if (options.targets == "-")
+    stream = std::make_unique<loop::TargetStream>(STDIN_FILENO, "stdin", loop, set_parameter);
+  if (stream && options.fast)
+    std::cerr << "crisp run: warning: --fast with targets on stdin: the simulation outruns the "
+                 "stream, so the watchdog may hold between targets\n";
+
+  RunOutcome outcome;
+  g_stop_requested.store(false);
+  {
+    SignalsBlocked blocked;  // the threads started here leave signals to this one
+    if (writer) writer->start();
+    outcome.realtime = loop.start();
+    if (stream) stream->start();
+  }
+  installStopHandlers();
+  for (const std::string& problem : outcome.realtime.problems)
+    std::cerr << "crisp run: warning: " << problem << "\n";
+
+  const bool status = !options.no_status && isatty(STDERR_FILENO);
+  auto last_status = std::chrono::steady_clock::now();
+  bool by_signal = false;
+  while (loop.running()) {
+    if (g_stop_requested.load()) {
+      by_signal = true;
+      loop.requestStop();
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (status && std::chrono::steady_clock::now() - last_status > std::chrono::milliseconds(100)) {
+      last_status = std::chrono::steady_clock::now();
+      loop::TickRecord record;
+      if (loop.latestState(record) > 0) printStatusLine(record);
+    }
+  }
+  loop.join();
+  if (stream) stream->stop();
+  if (status) fmt::print(stderr, "\n");
+  // Default handling again: a signal now ends the process as usual.
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+
+  const loop::LoopStatistics& stats = loop.statistics();
+  outcome.robot = robot.name;
+  outcome.backend = plant.name();
+  outcome.preset = parameters.name;
+  outcome.targets = targets_name;
+  outcome.rate = options.rate;
+  outcome.fast = options.fast;
+  outcome.stopped_by = by_signal              ? "signal"
+                       : stats.faulted()      ? "fault"
+                       : config.max_ticks > 0 ? "duration"
+                                              : "stop";
+  if (stream && stream->failed()) outcome.input_error = stream->error();
+  if (writer) {
+    outcome.log_path = options.log;
+    outcome.log_rows = writer->finish();
+  }
+  const json summary = summaryJson(outcome, loop, model, config.safety.joint_limit_margin);
+  if (options.json) {
+    printJson(summary);
+  } else {
+    printSummary(summary);
+  }
+  if (stats.ring_drops > 0)
+    std::cerr << "crisp run: warning: the log ring overflowed: " << stats.ring_drops
+              << " rows are missing from " << options.log << "\n";
+  if (!outcome.input_error.empty() && options.json)
+    std::cerr << "crisp run: " << outcome.input_error << "\n";
+  return stats.faulted() ? kExitFailure : 0;
+}
+
+}  // namespace
 
 void addRunCommand(CLI::App& app, int& exit_code) {
-  auto* command = app.add_subcommand("run", "Run the controller (not built yet)");
-  command->allow_extras();
-  command->callback([&exit_code] {
-    throw std::runtime_error("crisp run is not implemented yet");
-    exit_code = 1;
+  auto* command = app.add_subcommand(
+      "run", "Run the controller in its real-time loop on the MuJoCo plant (Ctrl-C stops)");
+  auto options = std::make_shared<RunOptions>();
+  options->robot.addOptions(*command);
+  command->add_option("--backend", options->backend, "Plant or robot: sim (default, MuJoCo)");
+  auto* preset = command->add_option(
+      "--preset", options->preset,
+      "Controller preset of the robot (default cartesian_impedance; see crisp-presets(5))");
+  auto* config =
+      command->add_option("--config", options->config, "Your own preset file (any shape)")
+          ->check(CLI::ExistingFile);
+  preset->excludes(config);
+  command->add_option("--duration", options->duration,
+                      "Seconds of loop time to run (default 0: until Ctrl-C)");
+  auto* targets = command->add_option(
+      "--targets", options->targets,
+      "Timed targets: a CSV file (t,x,y,z,qx,qy,qz,qw or t,q1..qn), or - for JSON lines on stdin");
+  auto* demo = command->add_option("--demo", options->demo,
+                                   "Built-in target pattern: figure-eight, circle or step");
+  targets->excludes(demo);
+  command->add_option("--target-rate", options->target_rate,
+                      "Rate at which --demo targets are sampled and held (Hz, default 10)");
+  command->add_option("--log", options->log, "Write the log CSV, one row per tick");
+  command->add_flag("--json", options->json, "Print the summary as one JSON object");
+  auto* realtime =
+      command
+          ->add_option("--realtime", options->realtime,
+                       "SCHED_FIFO, mlockall, --cpu: try (warn if refused) or require (fail)")
+          ->expected(0, 1)
+          ->type_name("[=try|require]")
+          ->check(CLI::IsMember({"try", "require"}));
+  command->add_option("--priority", options->priority,
+                      "SCHED_FIFO priority with --realtime (1..99, default 80)");
+  command->add_option("--cpu", options->cpu, "Pin the loop thread to this CPU (with --realtime)");
+  command->add_flag("--fast", options->fast, "Simulate as fast as possible, not in real time");
+  command->add_option("--rate", options->rate, "Loop rate (Hz, 100..10000, default 1000)");
+  command->add_option("--watchdog", options->watchdog,
+                      "Target timeout: SECONDS for all kinds, or pose=S,joint=S,wrench=S,"
+                      "stiffness=S (default pose, joint, stiffness 0.5, wrench 0.2; 0: off)");
+  command->add_option("--stop-after-fault", options->stop_after_fault,
+                      "Seconds in the safe state after a fault before stopping (default 1)");
+  command->add_option("--limit-margin", options->limit_margin,
+                      "Joint position beyond a limit that faults (rad, default 0.05)");
+  command->add_option("--payload", options->payload,
+                      "Sim: extra mass at the end effector, unknown to the controller (kg)");
+  command->add_option("--scene", options->scene, "Sim: none, floor, table or wall")
+      ->check(CLI::IsMember({"none", "floor", "table", "wall"}));
+  command->add_flag("--no-plant-friction", options->no_plant_friction,
+                    "Sim: no joint friction in the plant");
+  command->add_option("--seed", options->seed, "Sim: measurement-noise seed");
+  command->add_flag("--no-status", options->no_status, "No live status line on the terminal");
+  command->callback([options, realtime, &exit_code] {
+    if (realtime->count() > 0 && options->realtime.empty()) options->realtime = "try";
+    exit_code = runCommand(*options);
   });
 }
 

@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   addValidateDynamicsCommand(app, exit_code);
   addBenchCommand(app, exit_code);
   addRunCommand(app, exit_code);
+  addIdentifyFrictionCommand(app, exit_code);
+  addExciteCommand(app, exit_code);
   app.parse_complete_callback([&] {
     if (!data_dir.empty()) setDataDirectoryOverride(data_dir);
   });

@@ -125,7 +125,21 @@ RobotDescription loadRobotPreset(const std::string& name) {
   }
   robot.safe_damping =
       optional<std::vector<double>>(root, file, "safe_damping", "a list of numbers (Nm s/rad)", {});
+  if (const YAML::Node friction = root["friction"]) {
+    robot.friction_fp1 =
+        required<std::vector<double>>(friction, file, "fp1", "a list of numbers (Nm)");
+    robot.friction_fp2 =
+        required<std::vector<double>>(friction, file, "fp2", "a list of numbers (s/rad)");
+    robot.friction_fp3 =
+        required<std::vector<double>>(friction, file, "fp3", "a list of numbers (rad/s)");
+  }
   const std::size_t n = robot.joints.size();
+  for (const auto* values : {&robot.friction_fp1, &robot.friction_fp2, &robot.friction_fp3}) {
+    if (!values->empty() && values->size() != n) {
+      presetError(file, root["friction"],
+                  "friction vectors need one value per joint (" + std::to_string(n) + ")");
+    }
+  }
   if (!robot.home.empty() && robot.home.size() != n) {
     presetError(file, root["home"],
                 "key 'home' has " + std::to_string(robot.home.size()) +

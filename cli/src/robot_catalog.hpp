@@ -24,6 +24,9 @@ struct RobotDescription {
   bool firmware_gravity_compensation = false;
   std::string safe_state = "joint_damping";
   std::vector<double> safe_damping;
+  // The robot's friction (friction: {fp1, fp2, fp3} of the sigmoid model), empty if
+  // unknown; the simulator uses it as the plant's true friction.
+  std::vector<double> friction_fp1, friction_fp2, friction_fp3;
 
   Model loadModel() const;
 };

@@ -1,1 +1,18 @@
-# tests of control: filled in by their owner
+# Tests of libcrisp/control: each term's properties, the controller, and its tick's
+# freedom from the heap.
+set(CRISP_CONTROL_PRIVATE ${CMAKE_SOURCE_DIR}/libcrisp/src/control)
+
+crisp_add_test(test_control_terms test_control_terms.cpp)
+target_link_libraries(test_control_terms PRIVATE crisp::control)
+target_include_directories(test_control_terms PRIVATE ${CRISP_CONTROL_PRIVATE} ${CMAKE_SOURCE_DIR}/tests)
+
+crisp_add_test(test_controller test_controller.cpp)
+target_link_libraries(test_controller PRIVATE crisp::control)
+target_include_directories(test_controller PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+
+# Replaces malloc, which the sanitizers' own allocators forbid.
+if(NOT CRISP_SANITIZE)
+  crisp_add_test(test_controller_no_allocation test_controller_no_allocation.cpp)
+  target_link_libraries(test_controller_no_allocation PRIVATE crisp::control)
+  target_include_directories(test_controller_no_allocation PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+endif()

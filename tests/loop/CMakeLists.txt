@@ -1,1 +1,32 @@
-# tests of loop: filled in by their owner
+# Tests of the real-time loop (firmware_loop/) and of `crisp run`.
+crisp_add_test(test_mailbox test_mailbox.cpp)
+target_link_libraries(test_mailbox PRIVATE crisp::loop)
+
+crisp_add_test(test_loop test_loop.cpp)
+target_link_libraries(test_loop PRIVATE crisp::loop)
+
+# End to end: the loop, the controller with the shipped presets and the MuJoCo plant.
+crisp_add_test(test_loop_sim test_loop_sim.cpp)
+target_link_libraries(test_loop_sim PRIVATE crisp::loop crisp::presets)
+
+# Replaces malloc, which the sanitizers' own allocators forbid.
+if(NOT CRISP_SANITIZE)
+  crisp_add_test(test_loop_allocation test_loop_allocation.cpp)
+  target_link_libraries(test_loop_allocation PRIVATE crisp::loop crisp::presets)
+endif()
+
+# The thread crossings under ThreadSanitizer: in a build configured with
+# -DCRISP_SANITIZE=thread, `ctest -L tsan` runs these binaries whole.
+if(CRISP_SANITIZE MATCHES "thread")
+  foreach(binary test_mailbox test_loop)
+    add_test(NAME tsan_${binary} COMMAND ${binary})
+    set_tests_properties(tsan_${binary} PROPERTIES LABELS tsan
+                         ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1 second_deadlock_stack=1")
+  endforeach()
+endif()
+
+# `crisp run` through the binary, as users' scripts see it.
+crisp_add_test(test_run_cli test_run_cli.cpp)
+target_link_libraries(test_run_cli PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(test_run_cli PRIVATE CRISP_BINARY="$<TARGET_FILE:crisp>")
+add_dependencies(test_run_cli crisp)

@@ -21,22 +21,28 @@ class ParameterError : public std::invalid_argument {
 
 // What the robot measured this tick.
 struct RobotState {
-  VectorX q;                         // rad
-  VectorX qd;                        // rad/s
-  VectorX tau_measured;              // Nm, measured joint torque (may be empty)
-  Vector6 wrench = Vector6::Zero();  // measured end-effector wrench (F/T sensor), base frame
+  VectorX q;             // rad
+  VectorX qd;            // rad/s
+  VectorX tau_measured;  // Nm, measured joint torque (may be empty)
+  // Measured end-effector wrench (F/T sensor): what the environment exerts on the end
+  // effector, base frame, at the end-effector origin. Drives the admittance.
+  Vector6 wrench = Vector6::Zero();
   bool has_wrench = false;
 };
 
 // The newest targets (from a policy, teleop or a script).
 struct Targets {
-  Transform pose;                       // end-effector target in the base frame
-  VectorX q;                            // nullspace / joint target (size dof)
-  VectorX qd;                           // joint velocity target (size dof, zero by default)
-  Vector6 wrench = Vector6::Zero();     // target wrench, in the task frame (base or end effector)
-  Vector6 stiffness = Vector6::Zero();  // variable stiffness target (x y z rx ry rz)
+  Transform pose;  // end-effector target in the base frame
+  // q empty: the last joint target stays (initially the q of reset()); qd empty: zero.
+  VectorX q;                         // nullspace / joint target (size dof)
+  VectorX qd;                        // joint velocity target (size dof, zero by default)
+  Vector6 wrench = Vector6::Zero();  // target wrench, in the task frame (base or end effector)
+  // Variable stiffness target (x y z rx ry rz), applied while has_stiffness is set (capped by
+  // variable_max_stiffness); cleared, the gains return to the configured ones.
+  Vector6 stiffness = Vector6::Zero();
   bool has_stiffness = false;
-  // Leader side of teleoperation: the follower's external torque or wrench.
+  // Leader side of teleoperation: the follower's external torque (per joint; empty: zero)
+  // or wrench (in the task frame, like wrench).
   VectorX feedback_torque;
   Vector6 feedback_wrench = Vector6::Zero();
 };
@@ -50,6 +56,20 @@ enum ControllerFlag : std::uint32_t {
   kFlagRateLimited = 1u << 3,     // the torque-rate limit was active
   kFlagErrorClipped = 1u << 4,    // the pose error was clipped
   kFlagNearJointLimit = 1u << 5,  // the joint-limit barrier is active
+  kFlagSingular = 1u << 6,        // a task-space matrix could not be factorized (only with a
+                                  // zero regularization): previous torque held
+};
+
+// Each term of the control law this tick, before the safety stage (zero when switched off).
+struct ControllerTerms {
+  VectorX task;          // J^T (Kp e - Kd J qd), or J^T Lambda (...) in operational space
+  VectorX nullspace;     // N (Kp_s (q_t - q) + Kd_s (qd_t - qd)), scaled into max_tau
+  VectorX joint_limits;  // joint-limit barrier
+  VectorX gravity;       // g(q)
+  VectorX coriolis;      // C(q, qd) qd
+  VectorX friction;      // sigmoid friction model
+  VectorX wrench;        // J^T F_target
+  VectorX feedback;      // leader-arm force feedback
 };
 
 struct ControllerOutput {
@@ -58,6 +78,7 @@ struct ControllerOutput {
   Transform end_effector_pose;           // measured, base frame
   Transform filtered_target;             // the target the task law tracked this tick
   std::uint32_t flags = kFlagNone;
+  ControllerTerms terms;
 };
 
 class Controller {
@@ -69,12 +90,19 @@ class Controller {
 
   // Validates parameters against the model (sizes, ranges) and sizes every buffer.
   void configure(const Model& model, const ControllerParameters& parameters);
-  // New parameters between ticks (validated here, outside the tick); bumpless: the
-  // torque-rate limit still bounds the change of the next output.
+  // New parameters between ticks (validated here; does not allocate unless it throws);
+  // bumpless: task and nullspace gains move to the new values through the target filter
+  // (filter.target_pose), and the torque-rate limit bounds the change of the next output.
   void setParameters(const ControllerParameters& parameters);
   const ControllerParameters& parameters() const;
-  // Starts filters and the rate limiter from this state (targets = current pose).
+  // Starts filters and the rate limiter from this state (targets = current pose, joint
+  // target = current q). The rate limiter starts from the law's torque at this state with
+  // zero error (gravity, Coriolis, friction, ... as configured), clamped to the limits.
   void reset(const RobotState& state);
+  // As reset(state), but the rate limiter and output filter start from previous_torque
+  // (e.g. the torque the robot was last commanded; size dof).
+  void reset(const RobotState& state, const VectorX& previous_torque);
+  bool configured() const;
   // One tick. dt in seconds.
   const ControllerOutput& update(const RobotState& state, const Targets& targets,
                                  double dt) noexcept;

@@ -19,7 +19,8 @@ struct TaskParameters {
   // task.d_pos_x ... task.d_rot_z; a negative entry means critical damping 2 sqrt(k).
   Vector6 damping = Vector6::Constant(-1.0);
   // Optional full 6x6 stiffness (task.stiffness_matrix, 36 values row-major); when
-  // set it replaces the diagonal above. Must be symmetric positive semi-definite.
+  // set it replaces the diagonal above. Must be symmetric positive semi-definite. Critical
+  // damping (negative damping entries) then uses its diagonal: 2 sqrt(K_ii).
   bool use_full_stiffness = false;
   Matrix6 full_stiffness = Matrix6::Zero();
   TaskFrame frame = TaskFrame::kBase;  // use_local_jacobian
@@ -71,7 +72,7 @@ struct AdmittanceParameters {
   bool enabled = false;                                                     // admittance.enabled
   Vector6 mass = (Vector6() << 2, 2, 2, 0.05, 0.05, 0.05).finished();       // admittance.mass_*
   Vector6 stiffness = (Vector6() << 200, 200, 200, 10, 10, 10).finished();  // admittance.k_*
-  Vector6 damping = Vector6::Constant(-1.0);  // admittance.d_*; <0: critical
+  Vector6 damping = Vector6::Constant(-1.0);  // admittance.d_*; <0: critical, 2 sqrt(k m)
 };
 
 // Leader-arm feedback of a teleoperation pair:

@@ -1,6 +1,22 @@
 #pragma once
 // MuJoCo 2.2 as the robot: the default backend of `crisp run`. Torques enter as joint
-// forces; one write() advances the physics by one control period.
+// forces (qfrc_applied); one write() advances the physics by one control period.
+//
+// What read() reports, as a torque-controlled arm with joint torque sensors would:
+// - q, qd: MuJoCo's joint positions and velocities (+ noise_q, noise_qd).
+// - tau_measured: the torque the actuators put on the joints, tau_cmd + the firmware's
+//   gravity torque (when firmware_gravity_compensation) + noise_tau. The joint friction
+//   is not subtracted: as in the identification convention tau_measured = M qdd + C qd +
+//   g + tau_friction - tau_external (Gaz et al. 2019), it shows in tau_measured - RNEA.
+// - tau_external: torque the environment exerts on the arm, sum over contacts of
+//   J_c^T f_c (the simulated contact forces on the arm's bodies, at the contact points)
+//   plus J^T of setExternalWrench(); a perfect observer's estimate, + noise_tau.
+// - wrench (has_wrench): an F/T sensor at the end-effector frame: force and torque about
+//   the end-effector origin that contacts on the end-effector's body and
+//   setExternalWrench() exert on the arm, in base-frame axes (pushing the tool down onto
+//   a table reads +z). No noise.
+// Contact quantities are those of the last physics step (the state before its
+// integration, one substep old).
 #include <memory>
 #include <string>
 
@@ -8,28 +24,52 @@
 #include "crisp/loop/backend.hpp"
 #include "crisp/model/model.hpp"
 
+struct mjModel_;
+struct mjData_;
+
 namespace crisp::sim {
 
 struct PlantOptions {
-  double period = 0.001;            // control period (s); physics substeps inside
-  int substeps = 1;                 // physics steps per period
-  bool firmware_gravity_compensation = false;  // like Franka: the plant cancels gravity
-  bool friction = true;             // sigmoid joint friction the controller may not know
-  control::FrictionParameters true_friction;   // the plant's "true" friction (per joint)
-  double payload_mass = 0.0;        // extra mass at the end effector (kg), unknown to the model
-  Vector3d payload_com = Vector3d::Zero();      // in the end-effector frame
-  double noise_q = 0.0;             // measurement noise std (rad)
-  double noise_qd = 0.0;            // (rad/s)
-  double noise_tau = 0.0;           // (Nm)
-  std::string scene = "none";       // none | table | wall: contact geometry
-  unsigned seed = 1;
-  bool free_running = false;        // --fast: no real-time pacing
+  double period = 0.001;  // control period (s); physics timestep = period / substeps
+  int substeps = 1;       // physics steps per period
+  // Like Franka: the plant adds g(q) of the nominal arm, without the payload below (the
+  // firmware is not told about it), from MuJoCo's subtree masses and centres of mass.
+  bool firmware_gravity_compensation = false;
+  // Sigmoid joint friction the controller may not know: each physics step the plant
+  // applies -tau_f(qd) with tau_f(qd) = fp1 (sigmoid(fp2 (qd + fp3)) - sigmoid(fp2 fp3))
+  // + viscous qd + offset, so a controller adding +tau_f(qd) with the same parameters
+  // cancels it. Empty vectors count as zero; sizes must be 0 or dof.
+  bool friction = true;
+  control::FrictionParameters true_friction;  // the plant's "true" friction (per joint)
+  // A point mass rigidly added to the end-effector's body at load (its mass, centre of
+  // mass and inertia change); unknown to the controller's model and to the firmware.
+  double payload_mass = 0.0;                // kg
+  Vector3d payload_com = Vector3d::Zero();  // in the end-effector frame (m)
+  double noise_q = 0.0;                     // measurement noise std, Gaussian (rad)
+  double noise_qd = 0.0;                    // (rad/s)
+  double noise_tau = 0.0;                   // (Nm): tau_measured and tau_external
+  // Contact: "none", free space (contacts off); "floor", the world geoms of the MJCF (its
+  // floor); "table", those and a box whose top is scene_distance below the end-effector
+  // origin at `home`; "wall", those and a vertical box scene_distance beyond it, facing
+  // the base. The arm at home must clear the world's geoms, the box by 1 cm (else the
+  // constructor throws). The arm's own geoms never collide with each other.
+  std::string scene = "none";
+  double scene_distance = 0.1;  // m
+  VectorX home;                 // initial configuration and scene reference; empty: q = 0
+  unsigned seed = 1;            // measurement noise
+  bool free_running = false;    // --fast: no real-time pacing
 };
 
 class MujocoPlant : public loop::Backend {
  public:
+  // Loads the robot's MJCF, maps the model's joints by name and checks that masses,
+  // inertias and kinematics agree with the model (the MJCF's inertias are then replaced by
+  // the model's in double-precision principal axes). Throws std::runtime_error naming the
+  // file and the problem, std::invalid_argument for a bad option.
   MujocoPlant(const std::string& mjcf_path, const Model& model, const PlantOptions& options);
   ~MujocoPlant() override;
+  MujocoPlant(const MujocoPlant&) = delete;
+  MujocoPlant& operator=(const MujocoPlant&) = delete;
 
   std::string name() const override;
   int dof() const override;
@@ -39,8 +79,24 @@ class MujocoPlant : public loop::Backend {
   void stop() noexcept override;
   bool freeRunning() const override;
 
+  std::string lastError() const override;
+
+  // start(initial): initial.q (if not empty) becomes the configuration, initial.qd the
+  // velocity, initial.time the clock; the command is zeroed.
+
   // Outside the loop: put the arm at q (at rest), e.g. the home pose.
   void setConfiguration(const VectorX& q);
+  // A wrench the world exerts on the end effector (force, torque about its origin, base
+  // axes), e.g. a virtual operator's hand; held until changed. Call from the thread that
+  // calls write(); does not allocate.
+  void setExternalWrench(const Vector6& wrench) noexcept;
+
+  // Diagnostics (outside the loop): the plant's true gravity torque at q, payload
+  // included; and the MuJoCo model and data (e.g. to render).
+  VectorX gravityTorque(const VectorX& q) const;
+  const PlantOptions& options() const;
+  mjModel_* mjModel() const;
+  mjData_* mjData() const;
 
  private:
   struct Impl;

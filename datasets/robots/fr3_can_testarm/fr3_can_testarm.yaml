@@ -1,0 +1,40 @@
+# crisp robot preset: FR3 CAN TEST ARM. NOT A REAL ROBOT.
+# The Franka Research 3's kinematics and inertials (the fr3 preset's URDF and MJCF, by
+# reference) with a made-up joint map of MIT-protocol CAN motors, to exercise crisp's CAN
+# backend end to end on the emulated bus (crisp run --robot fr3_can_testarm --backend can
+# --can-emulate; see crisp-can(1)). No arm is built like this: do not drive real motors
+# with it. The motor models, ids and ranges are real (reference/can-protocols.md); the
+# choice of one per joint, the directions, offsets and the belt on joint 7 are invented to
+# cover both reply layouts (Damiao, CubeMars AK), shared and separate reply ids, several
+# buses, a reversed joint, a position offset, a gear ratio, and a motor weaker than the
+# model's effort limit (joint 5: DM4310, 10 Nm < 12 Nm).
+# Three buses because one 1 Mbit/s bus carries about three motors at 1 kHz: a command and
+# its reply take about 0.25 ms of bus time.
+name: fr3_can_testarm
+description: FR3 kinematics on emulated CAN motors (test arm, not a real robot)
+urdf: ../fr3/fr3.urdf   # relative to this file
+mjcf: ../fr3/fr3.xml
+base_frame: base
+end_effector_frame: fr3_hand_tcp
+flange_frame: fr3_link8
+joints: [fr3_joint1, fr3_joint2, fr3_joint3, fr3_joint4, fr3_joint5, fr3_joint6, fr3_joint7]
+home: [0, -0.7853981633974483, 0, -2.356194490192345, 0, 1.5707963267948966, 0.7853981633974483]
+firmware_gravity_compensation: false  # MIT motors apply the commanded torque, nothing more
+safe_state: joint_damping             # joint_damping | zero_torque
+safe_damping: [10, 10, 10, 10, 1, 1, 0.5]   # Nm s/rad, the fr3 preset's
+rectangular_limits: {lower: [-2.3476, -1.5454, -2.4937, -2.7714, -2.5100, 0.7773, -2.7045], upper: [2.3476, 1.5454, 2.4937, -0.4226, 2.5100, 4.2841, 2.7045]}
+
+# The CAN joint map (crisp-can(1)). Per joint: q = direction * p_motor / gear_ratio +
+# position_offset, tau = direction * t_motor * gear_ratio. Damiao motors reply on their
+# master id (here motor id + 0x10); AK motors on id 0 with their id in byte 0.
+can:
+  reply_timeout: 0.0005        # s after the commands are sent
+  max_consecutive_misses: 5    # ticks without a usable reply before a motor faults
+  joints:
+    - {joint: fr3_joint1, interface: can0, motor_id: 0x01, reply_id: 0x11, model: DM10010}
+    - {joint: fr3_joint2, interface: can0, motor_id: 0x02, reply_id: 0x12, model: DM10010, direction: -1}
+    - {joint: fr3_joint3, interface: can0, motor_id: 0x03, reply_id: 0x00, model: AK80-64}
+    - {joint: fr3_joint4, interface: can1, motor_id: 0x04, reply_id: 0x00, model: AK80-64, position_offset: -1.5707963267948966}
+    - {joint: fr3_joint5, interface: can1, motor_id: 0x05, reply_id: 0x15, model: DM4310}
+    - {joint: fr3_joint6, interface: can2, motor_id: 0x06, reply_id: 0x16, model: DM4340, direction: -1, position_offset: 1.5707963267948966}
+    - {joint: fr3_joint7, interface: can2, motor_id: 0x07, reply_id: 0x17, model: DM4310, gear_ratio: 2.0}

@@ -1,0 +1,41 @@
+# crisp controller preset: gravity compensation, Kinova Gen3 7-DoF (crisp-presets(5)).
+# As the original's FR3 gravity compensation (every task gain and the nullspace stiffness
+# 0, the arm floats for hand guiding, Coriolis compensated), except that crisp compensates
+# gravity itself (use_gravity_compensation true; gen3.yaml: firmware_gravity_compensation
+# false) and friction stays off (no identified model for this arm). The joint-limit barrier
+# is on (0.1 rad, up to 2.5 Nm, the FR3's 5 Nm scaled by the torque limits) on joints 2, 4
+# and 6; the others are continuous. Rate limit 0.25 Nm per tick as in the other Gen3 presets.
+description: Gravity compensation on the Gen3, the arm floats, for hand guiding
+task:
+  k_pos_x: 0.0
+  k_pos_y: 0.0
+  k_pos_z: 0.0
+  k_rot_x: 0.0
+  k_rot_y: 0.0
+  k_rot_z: 0.0
+  d_pos_x: 0.0
+  d_pos_y: 0.0
+  d_pos_z: 0.0
+  d_rot_x: 0.0
+  d_rot_y: 0.0
+  d_rot_z: 0.0
+use_operational_space: false
+nullspace:
+  stiffness: 0.0
+  damping: -1.0          # critical of 0: none
+  projector_type: kinematic
+  max_tau: 2.5
+joint_limit_repulsion:
+  enabled: true
+  safe_range: 0.1
+  max_torque: 2.5
+use_gravity_compensation: true
+use_coriolis_compensation: true
+use_friction: false
+filter:
+  target_pose: 0.1
+  q: 1.0
+  dq: 1.0
+  output_torque: 1.0
+limit_torques: true
+max_delta_tau: 0.25

@@ -1,0 +1,55 @@
+# crisp controller preset: operational space control, Kinova Gen3 7-DoF (crisp-presets(5)).
+# The translational gains are the original's FR3 values (1000, d 100): in operational space
+# they multiply the task-space inertia Lambda, so they are accelerations per unit error
+# (1/s^2, 5 Hz, damping ratio 1.6) and mean the same on any arm; the Gen3's lighter links
+# need proportionally less torque for them. Rotation 500, d 45 (3.6 Hz, damping ratio 1.0)
+# instead of the FR3's 1000 / 100: with 1000 the light wrist whips joint 7 to 18 rad/s in
+# the check below, with 500 to 6 rad/s.
+# Dynamic projector (consistent with Lambda); nullspace 2 and max_tau 2.5 Nm, rate limit
+# 0.25 Nm per tick and barrier 2.5 Nm as in this robot's cartesian_impedance.yaml; gravity
+# and Coriolis compensated by crisp in joint space; friction off (no identified model).
+# variable_max_stiffness raised to the preset's own gains.
+# Check (libcrisp dynamics, 1 kHz, target filter 0.1, step of 7 cm and 0.33 rad): below
+# 0.01 mm and 0.001 rad after 1 s, peak torque 52 % of the limits.
+description: Operational space control on the Gen3 (CRISP's FR3 gains, rotation halved)
+task:
+  k_pos_x: 1000.0
+  k_pos_y: 1000.0
+  k_pos_z: 1000.0
+  k_rot_x: 500.0
+  k_rot_y: 500.0
+  k_rot_z: 500.0
+  d_pos_x: 100.0
+  d_pos_y: 100.0
+  d_pos_z: 100.0
+  d_rot_x: 45.0
+  d_rot_y: 45.0
+  d_rot_z: 45.0
+  error_clip: {x: 0.1, y: 0.1, z: 0.1, rx: 0.5, ry: 0.5, rz: 0.5}
+limit_error: true
+use_local_jacobian: false
+use_operational_space: true
+operational_space_regularization: 0.01
+nullspace:
+  stiffness: 2.0
+  damping: -1.0          # critical: 2 sqrt(2) per joint
+  projector_type: dynamic
+  regularization: 1.0e-6
+  max_tau: 2.5
+joint_limit_repulsion:
+  enabled: true
+  safe_range: 0.1
+  max_torque: 2.5
+use_gravity_compensation: true
+use_coriolis_compensation: true
+use_friction: false
+filter:
+  target_pose: 0.1
+  q: 1.0
+  dq: 1.0
+  output_torque: 1.0
+limit_torques: true
+max_delta_tau: 0.25
+variable_max_stiffness:
+  translational: 1000.0
+  rotational: 500.0

@@ -1,0 +1,56 @@
+# crisp controller preset: joint impedance, KUKA LBR iiwa 14 R820 (crisp-presets(5)).
+# Built like the original's FR3 joint control (task gains 0, projector none, nullspace
+# stiffness 5 and damping 1 times per-joint weights), with weights scaled to the iiwa's joint
+# inertias so that each joint keeps the FR3's natural frequency: stiffness grows with the
+# diagonal of the mass matrix at home (iiwa 2.06, 2.94, 0.83, 0.81, 0.021, 0.017, 0.001 kg m^2;
+# FR3 0.46, 1.44, 0.88, 0.79, 0.028, 0.033, 0.0049). Weights [60, 30, 8, 8, 6, 2.5, 1] give
+# stiffness [300, 150, 40, 40, 30, 12.5, 5] Nm/rad and damping [60, 30, 8, 8, 6, 2.5, 1]
+# Nm s/rad: damping ratios 0.7 to 1.2 on joints 1-4 as on the FR3, and 1 Nm s/rad on joint 7,
+# the most a 1 kHz loop applies to its 0.001 kg m^2 (no rotor inertia) without chatter.
+# max_tau 15 Nm (FR3 5 Nm, scaled by the torque limits), rate limit 1.5 Nm per tick,
+# barrier on, gravity and Coriolis compensated by crisp, friction off (no identified model).
+# Check (libcrisp dynamics, 1 kHz, 0.1 rad step on every joint): 0.004 rad after 1 s.
+description: Joint impedance (CRISP's FR3 joint control scaled to the iiwa 14)
+task:
+  k_pos_x: 0.0
+  k_pos_y: 0.0
+  k_pos_z: 0.0
+  k_rot_x: 0.0
+  k_rot_y: 0.0
+  k_rot_z: 0.0
+  d_pos_x: 0.0
+  d_pos_y: 0.0
+  d_pos_z: 0.0
+  d_rot_x: 0.0
+  d_rot_y: 0.0
+  d_rot_z: 0.0
+limit_error: true
+use_operational_space: false
+nullspace:
+  stiffness: 5.0
+  damping: 1.0
+  projector_type: none
+  regularization: 1.0e-6
+  max_tau: 15.0
+  weights:
+    lbr_A1: {value: 60.0}
+    lbr_A2: {value: 30.0}
+    lbr_A3: {value: 8.0}
+    lbr_A4: {value: 8.0}
+    lbr_A5: {value: 6.0}
+    lbr_A6: {value: 2.5}
+    lbr_A7: {value: 1.0}
+joint_limit_repulsion:
+  enabled: true
+  safe_range: 0.1
+  max_torque: 15.0
+use_gravity_compensation: true
+use_coriolis_compensation: true
+use_friction: false
+filter:
+  target_pose: 0.1
+  q: 1.0
+  dq: 1.0
+  output_torque: 1.0
+limit_torques: true
+max_delta_tau: 1.5

@@ -1,0 +1,53 @@
+# crisp controller preset: operational space control, KUKA LBR iiwa 14 R820
+# (crisp-presets(5)). The gains are the original's FR3 values (1000 / 1000, d 100 / 100):
+# in operational space they multiply the task-space inertia Lambda, so they are
+# accelerations per unit error (1/s^2, 5 Hz, damping ratio 1.6) and mean the same on any arm;
+# the iiwa's torque limits (320 / 320 / 176 / 176 / 110 / 40 / 40 Nm) leave more margin
+# for them than the FR3's. Dynamic projector (consistent with Lambda); nullspace 10 and
+# max_tau 15 Nm, rate limit 1.5 Nm per tick and barrier 15 Nm as in this robot's
+# cartesian_impedance.yaml; gravity and Coriolis compensated by crisp in joint space;
+# friction off (no identified model). variable_max_stiffness raised to the preset's gains.
+# Check (libcrisp dynamics, 1 kHz, target filter 0.1, step of 7 cm and 0.33 rad): 0.04 mm
+# after 1 s, peak torque 34 % of the limits.
+description: Operational space control (CRISP's FR3 gains) on the iiwa 14
+task:
+  k_pos_x: 1000.0
+  k_pos_y: 1000.0
+  k_pos_z: 1000.0
+  k_rot_x: 1000.0
+  k_rot_y: 1000.0
+  k_rot_z: 1000.0
+  d_pos_x: 100.0
+  d_pos_y: 100.0
+  d_pos_z: 100.0
+  d_rot_x: 100.0
+  d_rot_y: 100.0
+  d_rot_z: 100.0
+  error_clip: {x: 0.1, y: 0.1, z: 0.1, rx: 0.5, ry: 0.5, rz: 0.5}
+limit_error: true
+use_local_jacobian: false
+use_operational_space: true
+operational_space_regularization: 0.01
+nullspace:
+  stiffness: 10.0
+  damping: -1.0          # critical: 2 sqrt(10) per joint
+  projector_type: dynamic
+  regularization: 1.0e-6
+  max_tau: 15.0
+joint_limit_repulsion:
+  enabled: true
+  safe_range: 0.1
+  max_torque: 15.0
+use_gravity_compensation: true
+use_coriolis_compensation: true
+use_friction: false
+filter:
+  target_pose: 0.1
+  q: 1.0
+  dq: 1.0
+  output_torque: 1.0
+limit_torques: true
+max_delta_tau: 1.5
+variable_max_stiffness:
+  translational: 1000.0
+  rotational: 1000.0

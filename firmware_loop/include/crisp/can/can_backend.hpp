@@ -1,0 +1,140 @@
+#pragma once
+// The CAN backend: torque-controlled MIT-protocol actuators on SocketCAN.
+//
+// start(): every motor must answer (a disable frame is the probe), then enter motor mode,
+// then every motor must confirm. Each tick write() sends one torque command per motor
+// (kp = kd = 0, the joint torque as feed-forward) and read() collects the replies until
+// the deadline (CanOptions::reply_timeout after the send, or the read() call if later).
+// Replies are filtered by CAN id and id byte in user space. A motor with
+// max_consecutive_misses ticks in a row without a usable reply, or reporting an error,
+// is a fault: every motor is commanded zero torque and then leaves motor mode, and
+// read()/write() return the fault's status from then on; lastError() says which motor and
+// what. stop() does the same zero torque, exit motor mode sequence.
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "crisp/can/can_config.hpp"
+#include "crisp/can/can_socket.hpp"
+#include "crisp/can/mit_codec.hpp"
+#include "crisp/loop/backend.hpp"
+
+namespace crisp::can {
+
+// Per motor; safe to read from another thread while the loop runs.
+struct MotorStatistics {
+  std::uint64_t replies = 0;        // usable replies
+  std::uint64_t missing = 0;        // ticks whose reply was not in by the deadline
+  std::uint64_t late = 0;           // replies that came after their deadline (also counted missing)
+  std::uint64_t malformed = 0;      // replies that came but were unusable (size, id byte, jump)
+  std::uint64_t send_failures = 0;  // commands the transmit queue refused
+  std::uint64_t consecutive_misses = 0;      // current run of ticks without a usable reply
+  std::uint64_t max_consecutive_misses = 0;  // longest such run
+  std::uint8_t status = 0;                   // last reported status (AK error code, Damiao state)
+  int temperature = 0;                       // deg C, last reported (AK motor, Damiao MOS)
+  int rotor_temperature = 0;                 // deg C (Damiao only)
+};
+
+enum class CanFault : std::uint8_t {
+  kNone,
+  kMissedReplies,   // max_consecutive_misses in a row
+  kMotorError,      // the motor reported an error code
+  kMotorDisabled,   // a Damiao motor reported "disabled" while running
+  kInvalidCommand,  // a non-finite torque, or a torque vector of the wrong size
+  kBusFailed,       // the interface went down or the emulator's end closed
+};
+
+class CanBackend final : public loop::Backend {
+ public:
+  // Opens one raw SocketCAN socket per interface of the map (throws CanError).
+  explicit CanBackend(const CanConfig& config);
+  // Uses the given bus ends, one per config.interfaces() entry in that order.
+  CanBackend(const CanConfig& config, std::vector<CanSocket> buses);
+  ~CanBackend() override;
+
+  std::string name() const override { return "can"; }
+  int dof() const override { return config_.dof(); }
+  void start(const loop::BackendState& initial) override;
+  loop::BackendStatus read(loop::BackendState& state) noexcept override;
+  loop::BackendStatus write(const VectorX& tau) noexcept override;
+  void stop() noexcept override;
+  std::string lastError() const override;
+
+  const CanConfig& config() const { return config_; }
+  // Per joint (Nm): the motors' torque ranges at the joints; the controller's torque limit
+  // should be the smaller of this and the model's effort limit.
+  VectorX jointTorqueLimits() const { return config_.jointTorqueLimits(); }
+  MotorStatistics statistics(int joint) const;
+  std::uint64_t unknownFrames() const { return unknown_frames_.load(std::memory_order_relaxed); }
+  std::uint64_t ticks() const { return ticks_.load(std::memory_order_relaxed); }
+  bool running() const { return running_; }
+  CanFault fault() const { return fault_.load(std::memory_order_acquire); }
+  int faultJoint() const { return fault_joint_; }
+  // Counts of all motors as text: "fr3_joint1: 1000 replies, 3 missing, ...", one per line.
+  std::string statisticsReport() const;
+
+ private:
+  struct Counters {
+    std::atomic<std::uint64_t> replies{0}, missing{0}, late{0}, malformed{0}, send_failures{0};
+    std::atomic<std::uint64_t> consecutive{0}, max_consecutive{0};
+    std::atomic<std::uint8_t> status{0};
+    std::atomic<int> temperature{0}, rotor_temperature{0};
+  };
+  struct Motor {
+    int bus = 0;
+    bool awaiting = false;             // a command went out and its reply is not in yet
+    bool has_sample = false;           // a reply was decoded since start
+    double p = 0.0, v = 0.0, t = 0.0;  // motor side, last usable reply
+    double sample_time = 0.0;          // when it came (s, monotonic)
+    std::uint64_t sample_tick = 0;     // the tick it answered (0: the start-up reply)
+  };
+  struct Bus {
+    CanSocket socket;
+    std::vector<int> joints;  // joints on this bus (sized once)
+  };
+
+  // The joint a frame on `bus` is a reply of, or -1; id_byte_ok false when only its CAN id
+  // matched (a damaged reply of that joint).
+  int findJoint(int bus, const can_frame& frame, bool& id_byte_ok) const noexcept;
+  void handleFrame(int bus, const can_frame& frame, double now) noexcept;
+  void drain() noexcept;
+  bool anyAwaiting() const noexcept;
+  void sendToAll(const FrameData& data) noexcept;
+  void sendZeroTorque() noexcept;
+  void enterSafeState() noexcept;
+  void raiseFault(CanFault fault, int joint, std::uint8_t status, int error) noexcept;
+  loop::BackendStatus faultStatus() const noexcept;
+  void fillState(loop::BackendState& state) const noexcept;
+  void countMiss(int joint) noexcept;
+
+  // Start-up helpers: send a special frame to the motors in `pending` and wait for their
+  // replies; accept() decides whether a reply counts.
+  template <typename Accept>
+  void exchange(SpecialFrame frame, std::vector<bool>& pending, std::vector<MitReply>& replies,
+                Accept accept);
+  std::string listMotors(const std::vector<bool>& which) const;
+
+  CanConfig config_;
+  std::vector<Bus> buses_;
+  std::array<Motor, kMaxDof> motors_{};
+  std::array<Counters, kMaxDof> counters_;
+  std::atomic<std::uint64_t> unknown_frames_{0};
+  std::atomic<std::uint64_t> ticks_{0};
+  double sent_time_ = 0.0;
+  double start_time_ = 0.0;
+  bool running_ = false;
+  bool motors_enabled_ = false;
+  std::atomic<CanFault> fault_{CanFault::kNone};
+  int fault_joint_ = -1;
+  std::uint8_t fault_status_ = 0;
+  int fault_errno_ = 0;
+  std::uint64_t fault_tick_ = 0;
+};
+
+// The backend on real SocketCAN interfaces.
+std::unique_ptr<CanBackend> makeCanBackend(const CanConfig& config);
+
+}  // namespace crisp::can

@@ -1,0 +1,168 @@
+#pragma once
+// An emulated MIT-protocol motor bus: the motors of a CanConfig, answering on the far
+// ends of socketpairs, in a thread of their own (not real-time), their joints moved by a
+// pluggable plant. Each motor applies t = kp (p - p_measured) + kd (v - v_measured) + t_ff
+// (clamped to its T_MAX) while in motor mode, and answers every frame addressed to it at
+// once with its current state. When every motor has had a command since the last step,
+// the plant advances one period under the joint torques: a bus round is one period,
+// whatever the wall clock does, so the measurement the host gets back is one period
+// old, as with real motors that answer before the new torque has acted.
+//
+// Faults can be injected (FaultInjection); everything the emulator received is recorded.
+#include <linux/can.h>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "crisp/can/can_config.hpp"
+#include "crisp/can/can_socket.hpp"
+#include "crisp/can/mit_codec.hpp"
+#include "crisp/loop/backend.hpp"
+
+namespace crisp::can {
+
+// What moves the emulated joints (joint order of the CanConfig). Called from the
+// emulator's thread only, except start() (from the thread that starts the bus).
+class EmulatedPlant {
+ public:
+  virtual ~EmulatedPlant() = default;
+  virtual void start(const loop::BackendState& initial) { (void)initial; }
+  // Joint positions (rad) and velocities (rad/s) now.
+  virtual void state(VectorX& q, VectorX& qd) = 0;
+  // Applies joint torques (Nm) for one period.
+  virtual void step(const VectorX& tau) = 0;
+};
+
+// Any simulating backend as the plant, e.g. sim::MujocoPlant: start() starts it, step() is
+// write(tau) then read(). Make it free-running: the bus rounds pace it.
+class BackendPlant final : public EmulatedPlant {
+ public:
+  explicit BackendPlant(std::unique_ptr<loop::Backend> backend);
+  void start(const loop::BackendState& initial) override;
+  void state(VectorX& q, VectorX& qd) override;
+  void step(const VectorX& tau) override;
+  loop::Backend& backend() { return *backend_; }
+
+ private:
+  std::unique_ptr<loop::Backend> backend_;
+  loop::BackendState state_;
+};
+
+struct MotorErrorInjection {
+  int joint = -1;         // joint index; -1: none
+  std::uint8_t code = 0;  // Damiao state nibble (0x8..0xE) or AK error code (1..7)
+  double after = 0.0;     // s of emulated time
+};
+
+// Drop, delay and corruption act on the replies to MIT command frames only (the start-up
+// handshake is answered normally), from `after` seconds of emulated time on.
+struct FaultInjection {
+  double drop = 0.0;            // fraction of replies not sent
+  double delay = 0.0;           // s each reply is held back (wall clock)
+  double corrupt = 0.0;         // fraction of replies with one random bit flipped
+  double after = 0.0;           // s of emulated time before drop/delay/corrupt begin
+  double silence_after = -1.0;  // s of emulated time after which the motors answer nothing
+  int joint = -1;               // drop/delay/corrupt/silence this joint only (-1: all)
+  MotorErrorInjection error;    // a motor reporting an error code
+  std::vector<int> absent;      // joints whose motor is not on the bus at all
+  unsigned seed = 1;
+
+  bool any() const;
+};
+
+// "JOINT:CODE", JOINT a joint name or a 1-based index, CODE decimal or 0x hex; optionally
+// "@SECONDS". Throws CanError naming the spec and what was expected.
+MotorErrorInjection parseMotorError(const std::string& spec, const CanConfig& config);
+// A joint name or 1-based index (for --can-emulate-absent and friends).
+int parseJointSelector(const std::string& text, const CanConfig& config);
+
+// What one emulated motor saw.
+struct EmulatedMotorRecord {
+  bool enabled = false;
+  bool error_active = false;
+  std::uint64_t commands = 0;  // MIT command frames received
+  std::uint64_t enter = 0, exit = 0, zero = 0, clear = 0;
+  std::uint64_t replies = 0, dropped = 0, delayed = 0, corrupted = 0;
+  MitCommand last_command;  // decoded with the motor's ranges
+  bool last_command_before_exit_valid = false;
+  MitCommand last_command_before_exit;  // the last command received before the last exit
+  double last_torque = 0.0;             // the motor torque applied in the last step (Nm)
+};
+
+struct RecordedFrame {
+  double time = 0.0;      // wall clock since start (s)
+  int bus = 0;            // index into CanConfig::interfaces()
+  bool to_motors = true;  // host -> motor (false: a reply)
+  can_frame frame{};
+};
+
+class MotorEmulator {
+ public:
+  // motor_ends: one socket per config.interfaces() entry, the motors' side.
+  MotorEmulator(const CanConfig& config, std::vector<CanSocket> motor_ends,
+                std::unique_ptr<EmulatedPlant> plant, const FaultInjection& faults);
+  ~MotorEmulator();
+  MotorEmulator(const MotorEmulator&) = delete;
+  MotorEmulator& operator=(const MotorEmulator&) = delete;
+
+  // Starts the plant, then the thread.
+  void start(const loop::BackendState& initial);
+  void stop();
+
+  std::vector<EmulatedMotorRecord> records() const;
+  std::vector<RecordedFrame> frames() const;
+  void setRecordFrames(bool record);  // default on (up to 4 M frames)
+  std::uint64_t steps() const { return steps_.load(); }
+  double time() const { return static_cast<double>(steps()) * config_.options.period; }
+  // Joint state of the plant after the last step (not thread-safe while running).
+  void plantState(VectorX& q, VectorX& qd) const;
+
+ private:
+  struct PendingReply {
+    double release = 0.0;  // wall clock (s since start)
+    int bus = 0;
+    can_frame frame{};
+  };
+
+  void run();
+  void handle(int bus, const can_frame& frame, double now);
+  void reply(int joint, bool to_command, double now);
+  void stepPlant();
+  void send(int bus, const can_frame& frame, double now);
+  bool affected(int joint) const;
+  bool silent(int joint) const;
+  double wallTime() const;
+
+  CanConfig config_;
+  std::vector<CanSocket> ends_;
+  std::unique_ptr<EmulatedPlant> plant_;
+  FaultInjection faults_;
+  std::vector<bool> absent_;
+  std::vector<int> bus_of_;  // per joint: index into config_.interfaces()
+
+  mutable std::mutex mutex_;  // records_, frames_ (the host never takes it)
+  std::vector<EmulatedMotorRecord> records_;
+  std::vector<RecordedFrame> frames_;
+  bool record_frames_ = true;
+
+  std::vector<MitCommand> active_;   // command in force per motor
+  std::vector<bool> commanded_;      // got a command since the last step
+  std::vector<double> zero_offset_;  // motor position subtracted after set-zero (rad)
+  std::vector<double> torque_;       // motor torque in force (Nm)
+  std::vector<PendingReply> pending_;
+  VectorX q_, qd_, tau_;
+  std::mt19937 rng_;
+
+  std::atomic<std::uint64_t> steps_{0};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+  double start_wall_ = 0.0;
+};
+
+}  // namespace crisp::can

@@ -1,0 +1,156 @@
+#pragma once
+// The real-time loop: a thread named crisp-loop that, every period (absolute deadlines on
+// CLOCK_MONOTONIC), reads the backend, updates the control law with the newest targets
+// and parameters, runs the safety stage and writes the torque.
+//
+// Crossings, all lock-free and single-writer:
+//   in:  pose, joint, wrench and stiffness target mailboxes and a parameter mailbox
+//        (triple buffers: the loop takes the newest value at a tick boundary, never waits);
+//   out: a state mailbox (seqlock, any number of readers) and an SPSC ring of TickRecords
+//        for a log writer (full ring: counted, never waited for).
+// Each publish function has one writer thread at a time; different mailboxes may be fed by
+// different threads.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <thread>
+
+#include "crisp/control/controller.hpp"
+#include "crisp/loop/backend.hpp"
+#include "crisp/loop/control_law.hpp"
+#include "crisp/loop/loop_statistics.hpp"
+#include "crisp/loop/realtime.hpp"
+#include "crisp/loop/safety.hpp"
+#include "crisp/loop/seqlock.hpp"
+#include "crisp/loop/spsc_ring.hpp"
+#include "crisp/loop/target_schedule.hpp"
+#include "crisp/loop/tick_record.hpp"
+#include "crisp/loop/triple_buffer.hpp"
+#include "crisp/loop/watchdog.hpp"
+#include "crisp/model/data.hpp"
+#include "crisp/model/model.hpp"
+
+namespace crisp::loop {
+
+struct LoopConfig {
+  double rate_hz = 1000.0;
+  std::uint64_t max_ticks = 0;  // stop after this many ticks; 0: run until requestStop()
+  WatchdogConfig watchdog;
+  SafetyConfig safety;
+  RealtimeOptions realtime;
+  // After a fault, stop this many seconds later (logging the safe state meanwhile);
+  // < 0: stay in the safe state until stopped.
+  double stop_after_fault_s = -1.0;
+  std::size_t log_capacity = 0;  // TickRecords in the log ring (power of two); 0: no ring
+  // With a free-running backend only: wait for ring space instead of dropping, so that no
+  // record is lost (there is no deadline to miss).
+  bool wait_for_log_space = false;
+  const TargetSchedule* schedule = nullptr;  // scripted targets; must outlive the loop
+  // Called on the loop thread just before the first tick and just after the last (for
+  // instrumentation such as allocation counters). Plain function pointers: no heap.
+  void (*on_ticks_begin)() = nullptr;
+  void (*on_ticks_end)() = nullptr;
+};
+
+struct JointTarget {
+  VectorX q;
+  VectorX qd;  // empty: zero
+};
+
+class ControlLoop {
+ public:
+  // model, backend and law must outlive the loop. Throws std::invalid_argument for a bad
+  // configuration (rate, sizes).
+  ControlLoop(const Model& model, Backend& backend, ControlLaw& law, const LoopConfig& config);
+  ~ControlLoop();  // stops and joins
+  ControlLoop(const ControlLoop&) = delete;
+  ControlLoop& operator=(const ControlLoop&) = delete;
+
+  // Reads the backend once (the initial state: filters and targets start there), starts the
+  // crisp-loop thread with the real-time settings and returns what they came to. Throws
+  // std::runtime_error if the first read fails, or if settings are refused with kRequire.
+  RealtimeReport start();
+  void requestStop() noexcept;
+  // A fault from outside the loop (kExternal): e.g. a target stream found invalid input.
+  void requestFault() noexcept;
+  bool running() const noexcept;  // started and not finished
+  void join();                    // waits for the thread; statistics() are final after it
+
+  // Mailboxes in. False (nothing published) when a value is not finite or has the wrong size.
+  bool publishPose(const Transform& pose) noexcept;
+  bool publishJoint(const JointTarget& target) noexcept;
+  bool publishWrench(const Vector6& wrench) noexcept;
+  bool publishStiffness(const Vector6& stiffness) noexcept;
+  // Validate before publishing (control::validateParameters): the loop only swaps them in.
+  void publishParameters(const control::ControllerParameters& parameters) noexcept;
+
+  // Out. The newest tick's record; returns the number of ticks published so far.
+  std::uint64_t latestState(TickRecord& out) const noexcept { return state_.load(out); }
+  SpscRing<TickRecord>* logRing() noexcept { return ring_.get(); }
+  std::uint64_t ticks() const noexcept { return ticks_done_.load(std::memory_order_acquire); }
+
+  double period() const noexcept { return period_s_; }
+  const Model& model() const noexcept { return model_; }
+  // The state read by start() and the end-effector pose there.
+  const BackendState& initialState() const noexcept { return initial_state_; }
+  const Transform& initialPose() const noexcept { return initial_pose_; }
+  const LoopStatistics& statistics() const noexcept { return stats_; }
+
+ private:
+  void run() noexcept;
+  void tick(std::uint64_t index, std::int64_t latency_ns, std::int64_t wake_ns,
+            bool overrun) noexcept;
+  void takeTargets(double now, std::uint32_t& flags) noexcept;
+  void enterFault(const FaultEvent& event) noexcept;
+  const Transform& measuredPose(const VectorX& q) noexcept;
+
+  const Model& model_;
+  Backend& backend_;
+  ControlLaw& law_;
+  LoopConfig config_;
+  double period_s_;
+  std::int64_t period_ns_;
+  bool free_running_ = false;
+
+  // Mailboxes.
+  TripleBuffer<Transform> pose_in_;
+  TripleBuffer<JointTarget> joint_in_;
+  TripleBuffer<Vector6> wrench_in_;
+  TripleBuffer<Vector6> stiffness_in_;
+  TripleBuffer<control::ControllerParameters> parameters_in_;
+  Seqlock<TickRecord> state_;
+  std::unique_ptr<SpscRing<TickRecord>> ring_;
+
+  // Loop-thread state.
+  Data data_;
+  BackendState backend_state_;
+  BackendState initial_state_;
+  Transform initial_pose_;
+  control::RobotState robot_state_;
+  control::Targets targets_;
+  Vector6 preset_stiffness_ = Vector6::Zero();
+  VectorX tau_cmd_;
+  VectorX tau_previous_;
+  VectorX safe_tau_;
+  Watchdog watchdog_;
+  std::size_t schedule_cursor_ = 0;
+  const ScheduledTarget* schedule_sample_ = nullptr;
+  bool joint_target_given_ = false;
+  double max_delta_tau_ = 0.0;
+  int backend_not_ok_run_ = 0;
+  bool faulted_ = false;
+  std::uint64_t fault_stop_tick_ = 0;
+  std::uint32_t fault_reasons_seen_ = 0;
+  LoopStatistics stats_;
+  TickRecord record_;
+
+  std::thread thread_;
+  std::atomic<int> go_{0};  // 0: wait, 1: tick, -1: leave without ticking
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> external_fault_{false};
+  std::atomic<bool> finished_{false};
+  std::atomic<std::uint64_t> ticks_done_{0};
+  bool started_ = false;
+};
+
+}  // namespace crisp::loop

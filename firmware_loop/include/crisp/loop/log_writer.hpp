@@ -1,0 +1,55 @@
+#pragma once
+// Drains the loop's log ring into the log CSV on its own thread (crisp-log): header row,
+// then one row per TickRecord. Columns, for n joints:
+//   t, q1..qn, qd1..qdn, tau1..taun (measured torque), tau_cmd1..tau_cmdn,
+//   target_x, target_y, target_z, target_qx, target_qy, target_qz, target_qw,
+//   ee_x, ee_y, ee_z, ee_qx, ee_qy, ee_qz, ee_qw,
+//   e_x, e_y, e_z, e_rx, e_ry, e_rz (the controller's task error), position_error,
+//   rotation_error, flags, tick, wakeup_latency_us, compute_us
+#include <atomic>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "crisp/loop/spsc_ring.hpp"
+#include "crisp/loop/tick_record.hpp"
+
+namespace crisp::loop {
+
+std::vector<std::string> logColumns(int dof);
+// Appends one CSV row (with its newline); numbers in their shortest exact form.
+void appendLogRow(const TickRecord& record, int dof, std::string& out);
+
+class LogWriter {
+ public:
+  // Creates the file and writes the header; throws std::runtime_error naming the file.
+  LogWriter(const std::string& path, int dof, SpscRing<TickRecord>& ring);
+  ~LogWriter();
+  LogWriter(const LogWriter&) = delete;
+  LogWriter& operator=(const LogWriter&) = delete;
+
+  void start();
+  // Call after the loop has stopped pushing: writes what is left, closes the file and
+  // returns the number of rows. Throws if the disk refused a write.
+  std::uint64_t finish();
+  std::uint64_t rows() const noexcept { return rows_.load(std::memory_order_relaxed); }
+  const std::string& path() const noexcept { return path_; }
+
+ private:
+  void drain();
+  void flush();
+
+  std::string path_;
+  int dof_;
+  SpscRing<TickRecord>& ring_;
+  std::FILE* file_ = nullptr;
+  std::string buffer_;
+  bool write_failed_ = false;
+  std::atomic<std::uint64_t> rows_{0};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace crisp::loop

@@ -1,0 +1,58 @@
+#pragma once
+// The loop's safety stage: what counts as a fault, and the torque of the safe state the
+// robot preset names (joint damping or zero torque). Checks run in the tick (no heap, no
+// throw); describing a fault for people runs outside it.
+#include <cstdint>
+#include <string>
+
+#include "crisp/loop/backend.hpp"
+#include "crisp/model/model.hpp"
+
+namespace crisp::loop {
+
+enum class SafeState : std::uint8_t { kJointDamping, kZeroTorque };
+
+enum class FaultReason : std::uint8_t {
+  kNone,
+  kNonFiniteState,          // NaN or Inf in q, qd or the measured torque
+  kJointLimit,              // a joint beyond its position limit plus the margin
+  kBackendTimeout,          // the backend did not answer kOk for N consecutive ticks
+  kBackendError,            // the backend reported an error or a disconnection
+  kControllerInvalidState,  // the controller flagged kFlagInvalidState
+  kNonFiniteTorque,         // the controller's torque is not finite
+  kExternal,                // requested from outside the loop (e.g. invalid target input)
+};
+inline constexpr int kFaultReasons = 8;
+// Snake-case name used in the summary and the JSON ("joint_limit", ...).
+const char* faultReasonName(FaultReason reason) noexcept;
+
+struct FaultEvent {
+  std::uint64_t tick = 0;
+  double t = 0.0;
+  FaultReason reason = FaultReason::kNone;
+  int joint = -1;      // kJointLimit, kNonFiniteState: the first joint concerned
+  double value = 0.0;  // kJointLimit: its position
+  BackendStatus status = BackendStatus::kOk;  // backend faults: the last status
+};
+// "joint 4 (fr3_joint4) at -3.12 rad, beyond its limits [-3.0718, -0.0698] by more than
+// 0.05 rad" and the like (outside the tick).
+std::string describeFault(const FaultEvent& event, const Model& model, double joint_limit_margin);
+
+struct SafetyConfig {
+  SafeState safe_state = SafeState::kJointDamping;
+  VectorX safe_damping;              // Nm s/rad per joint (joint damping); empty: zero torque
+  double joint_limit_margin = 0.05;  // rad (m): how far beyond a limit counts as a fault
+  bool check_joint_limits = true;
+  int backend_timeout_ticks = 10;  // consecutive non-kOk ticks before kBackendTimeout
+};
+
+// First problem with a measured state, kNone when it is fine. joint and value tell where.
+FaultReason checkMeasuredState(const Model& model, const SafetyConfig& config,
+                               const BackendState& state, int& joint, double& value) noexcept;
+
+// The safe state's torque: -D qd (non-finite velocities give 0) or zero, within the
+// model's effort limits.
+void safeTorque(const Model& model, const SafetyConfig& config, const VectorX& qd,
+                VectorX& tau) noexcept;
+
+}  // namespace crisp::loop

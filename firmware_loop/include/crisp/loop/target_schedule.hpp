@@ -1,0 +1,66 @@
+#pragma once
+// Scripted targets applied sample-and-hold: from a CSV file (`crisp run --targets FILE`)
+// or a built-in demo pattern. The loop looks the current sample up each tick (no heap);
+// a script is never silent, so the watchdog does not apply to it.
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "crisp/model/model.hpp"
+
+namespace crisp::loop {
+
+class TargetError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ScheduledTarget {
+  double t = 0.0;  // s from the start of the run
+  bool has_pose = false;
+  Transform pose;  // base frame
+  bool has_joint = false;
+  VectorX q;
+};
+
+class TargetSchedule {
+ public:
+  TargetSchedule() = default;
+  // Samples in non-decreasing t; repeat_period > 0 replays them every repeat_period s.
+  TargetSchedule(std::vector<ScheduledTarget> samples, double repeat_period = 0.0);
+
+  // The sample in force at time t (the last one with sample.t <= t), nullptr before the
+  // first. cursor is the caller's position (start at 0), so that lookups at increasing
+  // times cost O(1).
+  const ScheduledTarget* at(double t, std::size_t& cursor) const noexcept;
+
+  const std::vector<ScheduledTarget>& samples() const { return samples_; }
+  double repeatPeriod() const { return repeat_period_; }
+  bool empty() const { return samples_.empty(); }
+  bool hasJointTargets() const;
+  // The end of the script (last sample time), or 0 when it repeats.
+  double lastTime() const;
+
+ private:
+  std::vector<ScheduledTarget> samples_;
+  double repeat_period_ = 0.0;
+};
+
+// The CSV of timed targets: header `t,x,y,z,qx,qy,qz,qw` (poses in the base frame, unit
+// quaternion x y z w) or `t,q1,...,qn` (joint targets; the pose target follows as their
+// forward kinematics), or both (`t,x,...,qw,q1,...,qn`). Throws TargetError naming the
+// file, line and column of the first problem (a non-number, NaN or Inf, a wrong column
+// count, t decreasing, a quaternion far from unit norm, a joint beyond its limits).
+TargetSchedule loadTargetCsv(const std::string& path, const Model& model);
+TargetSchedule parseTargetCsv(const std::string& text, const std::string& source,
+                              const Model& model);
+
+// Built-in patterns around a start pose (usually the home pose's end effector), sampled
+// at rate_hz and held, repeating: "figure-eight" (a 0.1 m by 0.05 m lemniscate in the
+// base y-z plane, 8 s per loop), "circle" (0.05 m radius, y-z plane, 6 s), "step"
+// (3 s at +5 cm x, -5 cm y, +5 cm z and 0.2 rad about z, then 3 s back at the start).
+TargetSchedule demoSchedule(const std::string& name, const Transform& start, double rate_hz);
+std::vector<std::string> demoNames();
+
+}  // namespace crisp::loop

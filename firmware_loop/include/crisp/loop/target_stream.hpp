@@ -1,0 +1,65 @@
+#pragma once
+// Newline-delimited JSON targets (`crisp run --targets -`), read from a file descriptor
+// on a thread of their own (crisp-targets, not real-time) into the loop's mailboxes.
+// One object per line, any of:
+//   {"pose": [x, y, z, qx, qy, qz, qw]}   end-effector target, base frame, unit quaternion
+//   {"q": [q1, ..., qn], "qd": [...]}     joint target (qd optional); without "pose" in the
+//                                         same line the pose target follows as FK(q)
+//   {"wrench": [fx, fy, fz, tx, ty, tz]}  target wrench (task frame)
+//   {"stiffness": [kx, ky, kz, krx, kry, krz]}
+//   {"parameters": {"task.k_pos_x": 800, ...}}  controller parameters by preset key
+// The first invalid line (not JSON, NaN/Inf, wrong sizes, unknown keys, a joint beyond
+// its limits, a rejected parameter) stops the reader and puts the loop into its safe state
+// (ControlLoop::requestFault); error() then says what and where.
+#include <atomic>
+#include <functional>
+#include <string>
+#include <thread>
+
+#include "crisp/loop/control_loop.hpp"
+#include "crisp/model/data.hpp"
+
+namespace crisp::loop {
+
+class TargetStream {
+ public:
+  // Applies one parameter (dotted preset key, value as YAML/JSON text) and publishes the
+  // result; returns an error message, empty when applied. Runs on the reader thread.
+  using ParameterSetter =
+      std::function<std::string(const std::string& key, const std::string& value)>;
+
+  TargetStream(int fd, std::string source, ControlLoop& loop, ParameterSetter set_parameter = {});
+  ~TargetStream();
+  TargetStream(const TargetStream&) = delete;
+  TargetStream& operator=(const TargetStream&) = delete;
+
+  void start();
+  void stop();  // returns after the thread has ended
+
+  // Handles one line now, on the caller's thread (what the reader does per line); returns
+  // the error message, empty when the line was fine. Used by tests and by the thread.
+  std::string handleLine(const std::string& line, int line_number);
+
+  std::uint64_t lines() const noexcept { return lines_.load(std::memory_order_relaxed); }
+  bool failed() const noexcept { return failed_.load(std::memory_order_acquire); }
+  bool endOfInput() const noexcept { return eof_.load(std::memory_order_acquire); }
+  // The first error ("stdin:12: ..."); valid once failed() is true.
+  std::string error() const;
+
+ private:
+  void run();
+
+  int fd_;
+  std::string source_;
+  ControlLoop& loop_;
+  ParameterSetter set_parameter_;
+  Data data_;
+  std::string error_;
+  std::atomic<std::uint64_t> lines_{0};
+  std::atomic<bool> failed_{false};
+  std::atomic<bool> eof_{false};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace crisp::loop

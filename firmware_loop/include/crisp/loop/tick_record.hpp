@@ -1,0 +1,42 @@
+#pragma once
+// What one tick measured and commanded: published to the state mailbox and pushed to the
+// log ring. Plain arrays (trivially copyable) so that the seqlock can copy it as words.
+#include <cstdint>
+
+#include "crisp/model/types.hpp"
+
+namespace crisp::loop {
+
+// Loop flags share TickRecord::flags with control::ControllerFlag, above its 16 bits.
+enum LoopFlag : std::uint32_t {
+  kLoopFlagWatchdogPose = 1u << 16,       // pose target silent: holding the pose measured then
+  kLoopFlagWatchdogJoint = 1u << 17,      // joint target silent: holding q measured then
+  kLoopFlagWatchdogWrench = 1u << 18,     // wrench target silent: zero wrench
+  kLoopFlagWatchdogStiffness = 1u << 19,  // stiffness target silent: the preset's stiffness
+  kLoopFlagFault = 1u << 20,              // in the safe state
+  kLoopFlagBackendNotOk = 1u << 21,       // this tick's read or write did not return kOk
+  kLoopFlagOverrun = 1u << 22,            // the previous tick ended after this tick's deadline
+  kLoopFlagParameters = 1u << 23,         // new parameters took effect at this tick
+};
+
+struct TickRecord {
+  std::uint64_t tick = 0;
+  double t = 0.0;  // tick * period (s)
+  std::int32_t dof = 0;
+  std::uint32_t flags = 0;  // control::ControllerFlag | LoopFlag
+  double q[kMaxDof] = {};
+  double qd[kMaxDof] = {};
+  double tau[kMaxDof] = {};      // measured joint torque
+  double tau_cmd[kMaxDof] = {};  // commanded joint torque (written to the backend)
+  double target_position[3] = {};
+  double target_quaternion[4] = {0, 0, 0, 1};  // x y z w
+  double ee_position[3] = {};
+  double ee_quaternion[4] = {0, 0, 0, 1};
+  double pose_error[6] = {};  // the controller's task error (task frame, after clipping)
+  double position_error = 0;  // |p_target - p_ee| (m), against the commanded target
+  double rotation_error = 0;  // |Log(R_target R_ee^T)| (rad)
+  double wakeup_latency_us = 0;
+  double compute_us = 0;  // wake-up to torque written
+};
+
+}  // namespace crisp::loop

@@ -1,0 +1,490 @@
+#include "crisp/loop/control_loop.hpp"
+
+#include <pthread.h>
+#include <time.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "crisp/algorithms/algorithms.hpp"
+#include "crisp/algorithms/lie.hpp"
+
+namespace crisp::loop {
+namespace {
+
+std::int64_t nowNs() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+timespec toTimespec(std::int64_t ns) noexcept {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(ns / 1'000'000'000);
+  ts.tv_nsec = static_cast<long>(ns % 1'000'000'000);
+  return ts;
+}
+
+bool finiteOfSize(const VectorX& v, int n) noexcept { return v.size() == n && v.allFinite(); }
+
+void copyVector(const VectorX& from, double* to, int n) noexcept {
+  for (int i = 0; i < n; ++i) to[i] = i < from.size() ? from[i] : 0.0;
+}
+
+void copyPose(const Transform& pose, double* position, double* quaternion) noexcept {
+  for (int i = 0; i < 3; ++i) position[i] = pose.translation[i];
+  const Eigen::Quaterniond q(pose.rotation);
+  quaternion[0] = q.x();
+  quaternion[1] = q.y();
+  quaternion[2] = q.z();
+  quaternion[3] = q.w();
+}
+
+// Touches the stack the loop will use, so that its pages fault in before the first tick.
+__attribute__((noinline)) void prefaultStack() noexcept {
+  volatile unsigned char stack[64 * 1024];
+  for (std::size_t i = 0; i < sizeof stack; i += 4096) stack[i] = 0;
+}
+
+}  // namespace
+
+ControlLoop::ControlLoop(const Model& model, Backend& backend, ControlLaw& law,
+                         const LoopConfig& config)
+    : model_(model),
+      backend_(backend),
+      law_(law),
+      config_(config),
+      data_(model),
+      watchdog_(config.watchdog) {
+  if (!(config.rate_hz >= 1.0 && config.rate_hz <= 100000.0))
+    throw std::invalid_argument("loop rate must be within 1..100000 Hz, got " +
+                                std::to_string(config.rate_hz));
+  const int n = model.dof();
+  if (backend.dof() != n)
+    throw std::invalid_argument("backend " + backend.name() + " has " +
+                                std::to_string(backend.dof()) + " joints, the model " +
+                                std::to_string(n));
+  const SafetyConfig& safety = config.safety;
+  if (safety.safe_state == SafeState::kJointDamping && safety.safe_damping.size() != 0 &&
+      safety.safe_damping.size() != n)
+    throw std::invalid_argument("safe_damping has " + std::to_string(safety.safe_damping.size()) +
+                                " values; expected one per joint (" + std::to_string(n) + ")");
+  if (safety.backend_timeout_ticks < 1)
+    throw std::invalid_argument("backend timeout must be at least 1 tick");
+  period_s_ = 1.0 / config.rate_hz;
+  period_ns_ = std::llround(1e9 / config.rate_hz);
+  if (config.log_capacity > 0) ring_ = std::make_unique<SpscRing<TickRecord>>(config.log_capacity);
+  tau_cmd_ = VectorX::Zero(n);
+  tau_previous_ = VectorX::Zero(n);
+  safe_tau_ = VectorX::Zero(n);
+  record_.dof = n;
+}
+
+ControlLoop::~ControlLoop() {
+  requestStop();
+  if (thread_.joinable()) {
+    if (go_.load() == 0) {
+      go_.store(-1);
+      go_.notify_one();
+    }
+    thread_.join();
+  }
+}
+
+RealtimeReport ControlLoop::start() {
+  if (started_) throw std::logic_error("ControlLoop::start called twice");
+  const int n = model_.dof();
+  free_running_ = backend_.freeRunning();
+
+  if (const BackendStatus status = backend_.read(initial_state_); status != BackendStatus::kOk) {
+    const std::string why = backend_.lastError();
+    throw std::runtime_error("backend " + backend_.name() + ": the first read failed" +
+                             (why.empty() ? std::string() : ": " + why));
+  }
+  int joint = -1;
+  double value = 0.0;
+  if (const FaultReason reason =
+          checkMeasuredState(model_, config_.safety, initial_state_, joint, value);
+      reason != FaultReason::kNone) {
+    FaultEvent event;
+    event.reason = reason;
+    event.joint = joint;
+    event.value = value;
+    throw std::runtime_error("not starting: the initial state is unsafe: " +
+                             describeFault(event, model_, config_.safety.joint_limit_margin));
+  }
+  if (initial_state_.q.size() != n || initial_state_.qd.size() != n)
+    throw std::runtime_error("backend " + backend_.name() + ": the first read gave " +
+                             std::to_string(initial_state_.q.size()) + " positions, expected " +
+                             std::to_string(n));
+  backend_state_ = initial_state_;
+  robot_state_.q = initial_state_.q;
+  robot_state_.qd = initial_state_.qd;
+  robot_state_.tau_measured = initial_state_.tau_measured;
+  robot_state_.wrench = initial_state_.wrench;
+  robot_state_.has_wrench = initial_state_.has_wrench;
+  law_.reset(robot_state_);
+  max_delta_tau_ = law_.maxDeltaTau();
+
+  initial_pose_ = framePose(model_, data_, initial_state_.q, model_.end_effector);
+  targets_.pose = initial_pose_;
+  targets_.q = initial_state_.q;
+  targets_.qd = VectorX::Zero(n);
+  targets_.wrench.setZero();
+  targets_.stiffness.setZero();
+  targets_.has_stiffness = false;
+  targets_.feedback_torque = VectorX::Zero(n);
+  stats_.period_s = period_s_;
+  stats_.free_running = free_running_;
+
+  RealtimeReport report;
+  report.mode = config_.realtime.mode;
+  lockMemory(config_.realtime, report);
+  thread_ = std::thread([this] {
+    int go = 0;
+    while ((go = go_.load(std::memory_order_acquire)) == 0) go_.wait(0, std::memory_order_acquire);
+    if (go > 0) {
+      run();
+    } else {
+      finished_.store(true, std::memory_order_release);
+    }
+  });
+  pthread_setname_np(thread_.native_handle(), "crisp-loop");
+  applyThreadSettings(thread_.native_handle(), config_.realtime, report);
+  if (config_.realtime.mode == RealtimeMode::kRequire && !report.complete()) {
+    go_.store(-1, std::memory_order_release);
+    go_.notify_one();
+    thread_.join();
+    std::string message = "--realtime=require: not starting:";
+    for (const std::string& problem : report.problems) message += "\n  " + problem;
+    throw std::runtime_error(message);
+  }
+  started_ = true;
+  go_.store(1, std::memory_order_release);
+  go_.notify_one();
+  return report;
+}
+
+void ControlLoop::requestStop() noexcept { stop_.store(true, std::memory_order_release); }
+
+void ControlLoop::requestFault() noexcept {
+  external_fault_.store(true, std::memory_order_release);
+}
+
+bool ControlLoop::running() const noexcept {
+  return started_ && !finished_.load(std::memory_order_acquire);
+}
+
+void ControlLoop::join() {
+  if (thread_.joinable()) thread_.join();
+}
+
+bool ControlLoop::publishPose(const Transform& pose) noexcept {
+  if (!pose.rotation.allFinite() || !pose.translation.allFinite()) return false;
+  pose_in_.write(pose);
+  return true;
+}
+
+bool ControlLoop::publishJoint(const JointTarget& target) noexcept {
+  const int n = model_.dof();
+  if (!finiteOfSize(target.q, n)) return false;
+  if (target.qd.size() != 0 && !finiteOfSize(target.qd, n)) return false;
+  JointTarget& slot = joint_in_.back();
+  slot.q = target.q;
+  if (target.qd.size() == n) {
+    slot.qd = target.qd;
+  } else {
+    slot.qd.setZero(n);
+  }
+  joint_in_.publish();
+  return true;
+}
+
+bool ControlLoop::publishWrench(const Vector6& wrench) noexcept {
+  if (!wrench.allFinite()) return false;
+  wrench_in_.write(wrench);
+  return true;
+}
+
+bool ControlLoop::publishStiffness(const Vector6& stiffness) noexcept {
+  if (!stiffness.allFinite() || (stiffness.array() < 0.0).any()) return false;
+  stiffness_in_.write(stiffness);
+  return true;
+}
+
+void ControlLoop::publishParameters(const control::ControllerParameters& parameters) noexcept {
+  parameters_in_.write(parameters);
+}
+
+const Transform& ControlLoop::measuredPose(const VectorX& q) noexcept {
+  return framePose(model_, data_, q, model_.end_effector);
+}
+
+void ControlLoop::enterFault(const FaultEvent& event) noexcept {
+  const auto bit = 1u << static_cast<unsigned>(event.reason);
+  if ((fault_reasons_seen_ & bit) == 0 && stats_.fault_count < kMaxFaultEvents) {
+    fault_reasons_seen_ |= bit;
+    stats_.faults[stats_.fault_count++] = event;
+  }
+  if (!faulted_) {
+    faulted_ = true;
+    fault_stop_tick_ =
+        event.tick + static_cast<std::uint64_t>(std::llround(
+                         std::fmax(0.0, config_.stop_after_fault_s) * config_.rate_hz));
+  }
+}
+
+void ControlLoop::takeTargets(double now, std::uint32_t& flags) noexcept {
+  // Scripted targets: the sample in force now.
+  if (config_.schedule != nullptr) {
+    const ScheduledTarget* sample = config_.schedule->at(now, schedule_cursor_);
+    if (sample != nullptr && sample != schedule_sample_) {
+      schedule_sample_ = sample;
+      if (sample->has_pose) targets_.pose = sample->pose;
+      if (sample->has_joint) {
+        targets_.q = sample->q;
+        joint_target_given_ = true;
+      }
+    }
+  }
+  // Mailboxes: a fresh value resets its kind's watchdog.
+  if (pose_in_.update()) {
+    targets_.pose = pose_in_.read();
+    watchdog_.fresh(TargetKind::kPose, now);
+    ++stats_.targets_received[0];
+  }
+  if (joint_in_.update()) {
+    targets_.q = joint_in_.read().q;
+    targets_.qd = joint_in_.read().qd;
+    joint_target_given_ = true;
+    watchdog_.fresh(TargetKind::kJoint, now);
+    ++stats_.targets_received[1];
+  }
+  if (wrench_in_.update()) {
+    targets_.wrench = wrench_in_.read();
+    watchdog_.fresh(TargetKind::kWrench, now);
+    ++stats_.targets_received[2];
+  }
+  if (stiffness_in_.update()) {
+    targets_.stiffness = stiffness_in_.read();
+    targets_.has_stiffness = true;
+    watchdog_.fresh(TargetKind::kStiffness, now);
+    ++stats_.targets_received[3];
+  }
+  // Silent kinds: hold what is measured now.
+  if (watchdog_.goesStale(TargetKind::kPose, now) && backend_state_.q.allFinite())
+    targets_.pose = measuredPose(backend_state_.q);
+  if (watchdog_.goesStale(TargetKind::kJoint, now) && backend_state_.q.allFinite()) {
+    targets_.q = backend_state_.q;
+    targets_.qd.setZero();
+  }
+  if (watchdog_.goesStale(TargetKind::kWrench, now)) targets_.wrench.setZero();
+  if (watchdog_.goesStale(TargetKind::kStiffness, now)) targets_.has_stiffness = false;
+  if (watchdog_.holding(TargetKind::kPose)) flags |= kLoopFlagWatchdogPose;
+  if (watchdog_.holding(TargetKind::kJoint)) flags |= kLoopFlagWatchdogJoint;
+  if (watchdog_.holding(TargetKind::kWrench)) flags |= kLoopFlagWatchdogWrench;
+  if (watchdog_.holding(TargetKind::kStiffness)) flags |= kLoopFlagWatchdogStiffness;
+}
+
+void ControlLoop::run() noexcept {
+  prefaultStack();
+  if (config_.on_ticks_begin != nullptr) config_.on_ticks_begin();
+  const std::int64_t start = nowNs();
+  std::int64_t deadline = start + period_ns_;
+  bool overrun = false;
+  std::uint64_t index = 0;
+  for (;; ++index) {
+    if (stop_.load(std::memory_order_acquire)) break;
+    if (config_.max_ticks != 0 && index >= config_.max_ticks) break;
+    if (faulted_ && config_.stop_after_fault_s >= 0.0 && index >= fault_stop_tick_) break;
+    std::int64_t wake = 0, latency = 0;
+    if (!free_running_) {
+      const timespec ts = toTimespec(deadline);
+      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+      }
+      wake = nowNs();
+      latency = wake - deadline;
+      stats_.wakeup_latency.record(latency);
+    } else {
+      wake = nowNs();
+    }
+    tick(index, latency, wake, overrun);
+    const std::int64_t end = nowNs();
+    overrun = false;
+    if (!free_running_) {
+      deadline += period_ns_;
+      if (end > deadline) {
+        ++stats_.overruns;
+        overrun = true;
+        // Skip the deadlines already past rather than catching up with a burst of ticks.
+        while (deadline < end) {
+          deadline += period_ns_;
+          ++stats_.missed_ticks;
+        }
+      }
+    }
+    ticks_done_.store(index + 1, std::memory_order_release);
+  }
+  stats_.ticks = index;
+  stats_.wall_time_s = static_cast<double>(nowNs() - start) * 1e-9;
+  backend_.stop();
+  for (int k = 0; k < kTargetKinds; ++k)
+    stats_.watchdog_events[k] = watchdog_.events(static_cast<TargetKind>(k));
+  if (ring_) stats_.ring_drops = ring_->drops();
+  if (config_.on_ticks_end != nullptr) config_.on_ticks_end();
+  finished_.store(true, std::memory_order_release);
+}
+
+void ControlLoop::tick(std::uint64_t index, std::int64_t latency_ns, std::int64_t wake_ns,
+                       bool overrun) noexcept {
+  const int n = model_.dof();
+  const double now = static_cast<double>(index) * period_s_;
+  std::uint32_t flags = overrun ? kLoopFlagOverrun : 0u;
+  FaultEvent event;
+  event.tick = index;
+  event.t = now;
+
+  // 1. Read.
+  const BackendStatus read_status = backend_.read(backend_state_);
+  const bool backend_ok = read_status == BackendStatus::kOk;
+
+  // 2. Parameters and targets, at the tick boundary.
+  if (parameters_in_.update()) {
+    if (law_.setParameters(parameters_in_.read())) {
+      ++stats_.parameter_swaps;
+      max_delta_tau_ = law_.maxDeltaTau();
+      flags |= kLoopFlagParameters;
+    } else {
+      ++stats_.parameter_rejections;
+    }
+  }
+  takeTargets(now, flags);
+
+  // 3. Backend health: errors fault at once, silence after N ticks.
+  if (!backend_ok) {
+    ++backend_not_ok_run_;
+    flags |= kLoopFlagBackendNotOk;
+    ++stats_.backend_not_ok_ticks;
+    event.status = read_status;
+    if (read_status == BackendStatus::kError || read_status == BackendStatus::kDisconnected) {
+      event.reason = FaultReason::kBackendError;
+      enterFault(event);
+    } else if (backend_not_ok_run_ >= config_.safety.backend_timeout_ticks) {
+      event.reason = FaultReason::kBackendTimeout;
+      enterFault(event);
+    }
+  } else {
+    backend_not_ok_run_ = 0;
+  }
+
+  // 4. Control law, unless the state is unusable or the loop is already in its safe state.
+  int joint = -1;
+  double value = 0.0;
+  const FaultReason state_fault =
+      checkMeasuredState(model_, config_.safety, backend_state_, joint, value);
+  if (state_fault != FaultReason::kNone) {
+    event.reason = state_fault;
+    event.joint = joint;
+    event.value = value;
+    enterFault(event);
+  }
+  const control::ControllerOutput* output = nullptr;
+  if (!faulted_) {
+    robot_state_.q = backend_state_.q;
+    robot_state_.qd = backend_state_.qd;
+    robot_state_.tau_measured = backend_state_.tau_measured;
+    robot_state_.wrench = backend_state_.wrench;
+    robot_state_.has_wrench = backend_state_.has_wrench;
+    output = &law_.update(robot_state_, targets_, period_s_);
+    flags |= output->flags & 0xffffu;
+    if (output->flags & control::kFlagInvalidState) {
+      event.reason = FaultReason::kControllerInvalidState;
+      enterFault(event);
+    } else if (!finiteOfSize(output->tau, n)) {
+      event.reason = FaultReason::kNonFiniteTorque;
+      enterFault(event);
+    } else {
+      tau_cmd_ = output->tau;
+    }
+  }
+  if (external_fault_.load(std::memory_order_acquire)) {
+    event.reason = FaultReason::kExternal;
+    enterFault(event);
+  }
+
+  // 5. Safety: the safe state's torque, reached at the torque-rate limit.
+  if (faulted_) {
+    flags |= kLoopFlagFault;
+    safeTorque(model_, config_.safety, backend_state_.qd, safe_tau_);
+    if (max_delta_tau_ > 0.0) {
+      for (int i = 0; i < n; ++i) {
+        const double step =
+            std::fmax(-max_delta_tau_, std::fmin(max_delta_tau_, safe_tau_[i] - tau_previous_[i]));
+        tau_cmd_[i] = tau_previous_[i] + step;
+      }
+    } else {
+      tau_cmd_ = safe_tau_;
+    }
+  }
+
+  // 6. Write.
+  const BackendStatus write_status = backend_.write(tau_cmd_);
+  const std::int64_t written = nowNs();
+  if (write_status != BackendStatus::kOk && backend_ok) {
+    flags |= kLoopFlagBackendNotOk;
+    ++stats_.backend_not_ok_ticks;
+    ++backend_not_ok_run_;
+    if (write_status == BackendStatus::kError || write_status == BackendStatus::kDisconnected) {
+      event.reason = FaultReason::kBackendError;
+      event.status = write_status;
+      enterFault(event);
+    }
+  }
+  stats_.compute_time.record(written - wake_ns);
+  if (index > 0) {
+    stats_.max_torque_step =
+        std::fmax(stats_.max_torque_step, (tau_cmd_ - tau_previous_).cwiseAbs().maxCoeff());
+  }
+  tau_previous_ = tau_cmd_;
+
+  // 7. Record: state mailbox, log ring, tracking.
+  TickRecord& r = record_;
+  r.tick = index;
+  r.t = now;
+  r.flags = flags;
+  copyVector(backend_state_.q, r.q, n);
+  copyVector(backend_state_.qd, r.qd, n);
+  copyVector(backend_state_.tau_measured, r.tau, n);
+  copyVector(tau_cmd_, r.tau_cmd, n);
+  copyPose(targets_.pose, r.target_position, r.target_quaternion);
+  if (backend_state_.q.allFinite()) {
+    const Transform& ee = measuredPose(backend_state_.q);
+    copyPose(ee, r.ee_position, r.ee_quaternion);
+    r.position_error = (targets_.pose.translation - ee.translation).norm();
+    r.rotation_error = so3Log(targets_.pose.rotation * ee.rotation.transpose()).norm();
+  }
+  for (int i = 0; i < 6; ++i) r.pose_error[i] = output != nullptr ? output->pose_error[i] : 0.0;
+  r.wakeup_latency_us = static_cast<double>(latency_ns) * 1e-3;
+  r.compute_us = static_cast<double>(written - wake_ns) * 1e-3;
+  if (!faulted_) {
+    stats_.tracking.add(r.position_error, r.rotation_error);
+    if (joint_target_given_ && targets_.q.size() == n)
+      stats_.tracking.addJoint((targets_.q - backend_state_.q).norm());
+  }
+  state_.store(r);
+  if (ring_) {
+    if (config_.wait_for_log_space && free_running_) {
+      const timespec pause = toTimespec(50'000);
+      while (ring_->full() && !stop_.load(std::memory_order_relaxed)) {
+        ++stats_.log_waits;
+        nanosleep(&pause, nullptr);
+      }
+    }
+    if (ring_->push(r)) ++stats_.log_records;
+  }
+}
+
+}  // namespace crisp::loop

@@ -1,0 +1,186 @@
+#include "crisp/loop/target_stream.hpp"
+
+#include <poll.h>
+#include <pthread.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "crisp/algorithms/algorithms.hpp"
+
+namespace crisp::loop {
+namespace {
+
+using nlohmann::json;
+
+// A JSON array of exactly n finite numbers; throws std::runtime_error naming the key.
+std::vector<double> numbers(const json& value, const std::string& key, std::size_t n) {
+  if (!value.is_array() || value.size() != n)
+    throw std::runtime_error("\"" + key + "\" must be an array of " + std::to_string(n) +
+                             " numbers");
+  std::vector<double> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!value[i].is_number())
+      throw std::runtime_error("\"" + key + "\"[" + std::to_string(i) + "] is not a number");
+    const double v = value[i].get<double>();
+    if (!std::isfinite(v))
+      throw std::runtime_error("\"" + key + "\"[" + std::to_string(i) + "] is not finite");
+    out.push_back(v);
+  }
+  return out;
+}
+
+}  // namespace
+
+TargetStream::TargetStream(int fd, std::string source, ControlLoop& loop,
+                           ParameterSetter set_parameter)
+    : fd_(fd),
+      source_(std::move(source)),
+      loop_(loop),
+      set_parameter_(std::move(set_parameter)),
+      data_(loop.model()) {}
+
+TargetStream::~TargetStream() { stop(); }
+
+void TargetStream::start() {
+  thread_ = std::thread([this] {
+    pthread_setname_np(pthread_self(), "crisp-targets");
+    run();
+  });
+}
+
+void TargetStream::stop() {
+  stop_.store(true, std::memory_order_release);
+  if (thread_.joinable()) thread_.join();
+}
+
+std::string TargetStream::error() const {
+  return failed_.load(std::memory_order_acquire) ? error_ : std::string();
+}
+
+std::string TargetStream::handleLine(const std::string& text, int line_number) {
+  const Model& model = loop_.model();
+  const int n = model.dof();
+  try {
+    json message;
+    try {
+      message = json::parse(text);
+    } catch (const json::parse_error& e) {
+      throw std::runtime_error(std::string("not valid JSON (NaN and Inf are not JSON numbers): ") +
+                               e.what());
+    }
+    if (!message.is_object()) throw std::runtime_error("expected a JSON object");
+    for (const auto& [key, value] : message.items()) {
+      if (key != "pose" && key != "q" && key != "qd" && key != "wrench" && key != "stiffness" &&
+          key != "parameters")
+        throw std::runtime_error("unknown key \"" + key +
+                                 "\" (known: pose, q, qd, wrench, stiffness, parameters)");
+    }
+    if (message.contains("qd") && !message.contains("q"))
+      throw std::runtime_error("\"qd\" needs \"q\" in the same line");
+    // Check everything before publishing anything, so a bad line has no effect.
+    bool has_pose = false, has_joint = false;
+    Transform pose;
+    JointTarget joint;
+    if (message.contains("pose")) {
+      const std::vector<double> v = numbers(message["pose"], "pose", 7);
+      Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
+      if (std::abs(q.norm() - 1.0) > 0.01)
+        throw std::runtime_error("\"pose\": quaternion norm " + std::to_string(q.norm()) +
+                                 ", expected a unit quaternion (qx qy qz qw)");
+      pose.translation = Vector3d(v[0], v[1], v[2]);
+      pose.rotation = q.normalized().toRotationMatrix();
+      has_pose = true;
+    }
+    if (message.contains("q")) {
+      const std::vector<double> v = numbers(message["q"], "q", static_cast<std::size_t>(n));
+      joint.q = Eigen::Map<const Eigen::VectorXd>(v.data(), n);
+      for (int i = 0; i < n; ++i) {
+        const JointLimits& l = model.joints[i].limits;
+        if (!l.continuous && l.upper > l.lower && (v[i] < l.lower || v[i] > l.upper))
+          throw std::runtime_error("\"q\"[" + std::to_string(i) + "] = " + std::to_string(v[i]) +
+                                   " is outside joint " + std::to_string(i + 1) + " (" +
+                                   model.joints[i].name + ")'s limits [" + std::to_string(l.lower) +
+                                   ", " + std::to_string(l.upper) + "]");
+      }
+      if (message.contains("qd")) {
+        const std::vector<double> d = numbers(message["qd"], "qd", static_cast<std::size_t>(n));
+        joint.qd = Eigen::Map<const Eigen::VectorXd>(d.data(), n);
+      }
+      has_joint = true;
+      if (!has_pose) {
+        pose = framePose(model, data_, joint.q, model.end_effector);
+        has_pose = true;
+      }
+    }
+    Vector6 wrench, stiffness;
+    const bool has_wrench = message.contains("wrench");
+    const bool has_stiffness = message.contains("stiffness");
+    if (has_wrench)
+      wrench = Eigen::Map<const Vector6>(numbers(message["wrench"], "wrench", 6).data());
+    if (has_stiffness) {
+      const std::vector<double> v = numbers(message["stiffness"], "stiffness", 6);
+      for (int i = 0; i < 6; ++i)
+        if (v[i] < 0.0) throw std::runtime_error("\"stiffness\" values must be >= 0");
+      stiffness = Eigen::Map<const Vector6>(v.data());
+    }
+    if (message.contains("parameters")) {
+      const json& parameters = message["parameters"];
+      if (!parameters.is_object())
+        throw std::runtime_error("\"parameters\" must be an object of preset keys and values");
+      if (!set_parameter_) throw std::runtime_error("this run does not take parameters");
+      for (const auto& [key, value] : parameters.items()) {
+        const std::string problem = set_parameter_(key, value.dump());
+        if (!problem.empty()) throw std::runtime_error("\"parameters\": " + problem);
+      }
+    }
+    if (has_pose) loop_.publishPose(pose);
+    if (has_joint) loop_.publishJoint(joint);
+    if (has_wrench) loop_.publishWrench(wrench);
+    if (has_stiffness) loop_.publishStiffness(stiffness);
+    return {};
+  } catch (const std::exception& e) {
+    return source_ + ":" + std::to_string(line_number) + ": " + e.what();
+  }
+}
+
+void TargetStream::run() {
+  std::string pending;
+  char chunk[4096];
+  int line_number = 0;
+  while (!stop_.load(std::memory_order_acquire)) {
+    pollfd descriptor{fd_, POLLIN, 0};
+    const int ready = poll(&descriptor, 1, 100);
+    if (ready < 0 && errno != EINTR) break;
+    if (ready <= 0) continue;
+    const ssize_t got = read(fd_, chunk, sizeof chunk);
+    if (got < 0 && errno == EINTR) continue;
+    const bool end = got <= 0;
+    if (!end) pending.append(chunk, static_cast<std::size_t>(got));
+    if (end && !pending.empty() && pending.back() != '\n') pending += '\n';
+    std::size_t newline;
+    while ((newline = pending.find('\n')) != std::string::npos) {
+      std::string line = pending.substr(0, newline);
+      pending.erase(0, newline + 1);
+      ++line_number;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (line.find_first_not_of(" \t") == std::string::npos) continue;
+      lines_.fetch_add(1, std::memory_order_relaxed);
+      std::string problem = handleLine(line, line_number);
+      if (!problem.empty()) {
+        error_ = std::move(problem);
+        failed_.store(true, std::memory_order_release);
+        loop_.requestFault();
+        return;
+      }
+    }
+    if (end) {
+      eof_.store(true, std::memory_order_release);
+      return;
+    }
+  }
+}
+
+}  // namespace crisp::loop

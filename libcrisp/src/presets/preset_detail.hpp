@@ -1,0 +1,85 @@
+#pragma once
+// Internals of the preset loader shared by its files (yaml-cpp stays private to them).
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <vector>
+
+#include "crisp/presets/presets.hpp"
+
+namespace crisp::presets::detail {
+
+// Axis suffixes: task gains (k_pos_x ... k_rot_z), error clips and masses (x ... rz).
+inline constexpr const char* kGainAxes[6] = {"pos_x", "pos_y", "pos_z", "rot_x", "rot_y", "rot_z"};
+inline constexpr const char* kClipAxes[6] = {"x", "y", "z", "rx", "ry", "rz"};
+
+// One leaf of a YAML parameter tree: its dotted name and where the key was written.
+struct Entry {
+  std::string key;  // dotted, as written in the file (joint prefix not yet removed)
+  YAML::Node value;
+  int line = 0;  // 1-based; 0 when unknown
+};
+
+// "source:line: message" (no line when line <= 0).
+[[noreturn]] void fail(const std::string& source, int line, const std::string& message);
+
+// Parses one YAML document; syntax errors become PresetErrors with the line.
+YAML::Node parseYaml(const std::string& text, const std::string& source);
+// The leaves of a map, nested keys joined with dots (`task: {k_pos_x: 1}` and
+// `task.k_pos_x: 1` give the same entry). Empty maps give nothing. A key given twice
+// (nested and dotted alike) is an error naming both lines.
+std::vector<Entry> flatten(const YAML::Node& map, const std::string& source,
+                           const std::string& prefix = "");
+
+// What applying entries builds up; finish() turns it into parameters.
+struct ApplyState {
+  ApplyState(const Model& model_in, std::string source_in, std::string joint_prefix_in)
+      : model(model_in), source(std::move(source_in)), joint_prefix(std::move(joint_prefix_in)) {}
+
+  const Model& model;
+  std::string source;
+  std::string joint_prefix;
+  control::ControllerParameters parameters;
+  NullspaceTerms terms;
+  // Recompose the nullspace vectors from terms (a fresh load, or a term was set).
+  bool terms_changed = false;
+  bool stiffness_vector_given = false;  // nullspace.stiffness_vector set here: it wins
+  bool damping_vector_given = false;
+  std::vector<std::string> applied;
+  std::vector<std::string> ignored;
+  std::vector<int> applied_lines;  // line of each applied key
+  std::string description;
+};
+
+// Maps one entry onto the state: a known parameter (checked: type, length, range), a
+// checked robot key (joints, end_effector_frame, base_frame), a ROS-only key (ignored),
+// or an error (unknown key, with the closest known key).
+void applyEntry(ApplyState& state, const Entry& entry);
+// Recomposes the nullspace vectors from the terms, unless the vectors were given.
+void finish(ApplyState& state);
+
+// Every key a file may hold for this model (parameters, checked keys, ROS-only keys):
+// the candidates of "did you mean". ROS-only patterns such as "log.*".
+std::vector<std::string> suggestionCandidates(const Model& model);
+std::vector<std::string> ignoredKeyPatterns();
+
+// Name with the joint prefix removed, when it has it.
+std::string withoutPrefix(const std::string& name, const std::string& prefix);
+
+// The candidate closest to `key` by edit distance, or "" when none is close.
+std::string closestKey(const std::string& key, const std::vector<std::string>& candidates);
+std::size_t editDistance(const std::string& a, const std::string& b);
+
+// The ROS 2 parameter file shape: a map somewhere below the root holds ros__parameters.
+bool isRos2ParameterFile(const YAML::Node& root);
+
+struct Ros2Selection {
+  std::string controller;  // node path of the controller read, e.g. "cartesian_controller"
+  YAML::Node parameters;   // its ros__parameters (may be null)
+  std::vector<Entry> manager_entries;  // controller_manager's own keys (update_rate, ...)
+};
+// Picks the controller block (options.controller, or the only crisp controller).
+Ros2Selection selectRos2Controller(const YAML::Node& root, const std::string& source,
+                                   const std::string& wanted);
+
+}  // namespace crisp::presets::detail

@@ -1,0 +1,68 @@
+// YAML text to parameter entries: parsing, flattening nested keys to dotted names.
+#include <map>
+
+#include "preset_detail.hpp"
+
+namespace crisp::presets::detail {
+
+void fail(const std::string& source, int line, const std::string& message) {
+  std::string where = source;
+  if (line > 0) where += (where.empty() ? "line " : ":") + std::to_string(line);
+  throw PresetError(where.empty() ? message : where + ": " + message);
+}
+
+YAML::Node parseYaml(const std::string& text, const std::string& source) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    fail(source, e.mark.line + 1, "YAML syntax error: " + e.msg);
+  }
+  if (documents.size() > 1) {
+    fail(source, 0,
+         "holds " + std::to_string(documents.size()) +
+             " YAML documents; a preset is one document (remove the '---' separators)");
+  }
+  return documents.empty() ? YAML::Node() : documents.front();
+}
+
+namespace {
+
+void collect(const YAML::Node& map, const std::string& source, const std::string& prefix,
+             std::vector<Entry>& entries, std::map<std::string, int>& lines) {
+  for (const auto& item : map) {
+    const int line = item.first.Mark().line + 1;
+    if (!item.first.IsScalar()) fail(source, line, "a key must be a plain name");
+    const std::string name =
+        prefix.empty() ? item.first.Scalar() : prefix + "." + item.first.Scalar();
+    if (item.second.IsMap()) {
+      collect(item.second, source, name, entries, lines);
+      continue;
+    }
+    const auto [previous, inserted] = lines.emplace(name, line);
+    if (!inserted) {
+      fail(source, line,
+           name + " is given twice (lines " + std::to_string(previous->second) + " and " +
+               std::to_string(line) + "); nested and dotted keys name the same parameter");
+    }
+    entries.push_back({name, item.second, line});
+  }
+}
+
+}  // namespace
+
+std::vector<Entry> flatten(const YAML::Node& map, const std::string& source,
+                           const std::string& prefix) {
+  std::vector<Entry> entries;
+  std::map<std::string, int> lines;
+  if (map.IsMap()) collect(map, source, prefix, entries, lines);
+  return entries;
+}
+
+std::string withoutPrefix(const std::string& name, const std::string& prefix) {
+  if (!prefix.empty() && name.size() > prefix.size() && name.compare(0, prefix.size(), prefix) == 0)
+    return name.substr(prefix.size());
+  return name;
+}
+
+}  // namespace crisp::presets::detail

@@ -1,0 +1,503 @@
+#include "crisp/sim/mujoco_plant.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "mujoco_alignment.hpp"
+#include "plant_scene.hpp"
+
+namespace crisp::sim {
+namespace {
+
+constexpr double kSceneClearance = 0.01;  // m: the arm at home must clear the scene by this
+
+// MuJoCo's default warning handler appends to MUJOCO_LOG.TXT in the working directory;
+// the plant detects warnings through mjData's counters and reports them as errors.
+void warnOnStderr(const char* message) { std::fprintf(stderr, "MuJoCo warning: %s\n", message); }
+
+double sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
+
+// A per-joint parameter vector: empty means zero; otherwise exactly dof entries.
+VectorX perJoint(const VectorX& given, int dof, const char* name) {
+  if (given.size() == 0) return VectorX::Zero(dof);
+  if (given.size() != dof) {
+    throw std::invalid_argument(std::string("plant option true_friction.") + name + ": " +
+                                std::to_string(given.size()) + " values, expected " +
+                                std::to_string(dof) + " (one per joint) or none");
+  }
+  for (int i = 0; i < dof; ++i) {
+    if (!std::isfinite(given[i])) {
+      throw std::invalid_argument(std::string("plant option true_friction.") + name + ": value " +
+                                  std::to_string(i + 1) + " is not finite");
+    }
+  }
+  return given;
+}
+
+void requireNonNegative(double value, const char* name) {
+  if (!(value >= 0.0) || !std::isfinite(value)) {
+    throw std::invalid_argument(std::string("plant option ") + name + ": " + std::to_string(value) +
+                                " must be finite and >= 0");
+  }
+}
+
+std::string geomName(const mjModel* m, int geom) {
+  const char* name = mj_id2name(m, mjOBJ_GEOM, geom);
+  if (name != nullptr) return name;
+  std::string unnamed = "geom #";
+  unnamed += std::to_string(geom);
+  return unnamed;
+}
+
+}  // namespace
+
+struct MujocoPlant::Impl {
+  ~Impl() {
+    if (d != nullptr) mj_deleteData(d);
+    if (m != nullptr) mj_deleteModel(m);
+  }
+
+  bool moving(int body) const { return m->body_weldid[body] != 0; }
+  Vector3d endEffectorWorld() const {
+    return detail::bodyWorldPose(d, ee_body).apply(ee_in_body.translation);
+  }
+
+  // g(q) of the nominal arm (without the payload) from the position stage already in d:
+  // joint i holds -axis_i . ((c_i - anchor_i) x M_i g) (revolute) or -axis_i . M_i g
+  // (prismatic), with M_i and c_i the mass and centre of mass of all that joint i moves.
+  void firmwareGravity() {
+    const Vector3d g = detail::toVector(m->opt.gravity);
+    const Vector3d payload =
+        detail::bodyWorldPose(d, ee_body).apply(ee_in_body.apply(options.payload_com));
+    for (int i = 0; i < dof; ++i) {
+      const int b = map.body[i];
+      double mass = m->body_subtreemass[b];
+      Vector3d first_moment = mass * detail::toVector(d->subtree_com + 3 * b);
+      if (carries_payload[i]) {
+        mass -= options.payload_mass;
+        first_moment -= options.payload_mass * payload;
+      }
+      const int joint = map.joint[i];
+      const Vector3d axis = detail::toVector(d->xaxis + 3 * joint);
+      if (m->jnt_type[joint] == mjJNT_HINGE) {
+        const Vector3d anchor = detail::toVector(d->xanchor + 3 * joint);
+        tau_firmware[i] = -axis.dot((first_moment - mass * anchor).cross(g));
+      } else {
+        tau_firmware[i] = -axis.dot(mass * g);
+      }
+    }
+  }
+
+  void friction() {
+    for (int i = 0; i < dof; ++i) {
+      const double qd = d->qvel[map.dof_adr[i]];
+      tau_friction[i] = fp1[i] * (sigmoid(fp2[i] * (qd + fp3[i])) - sigmoid(fp2[i] * fp3[i])) +
+                        viscous[i] * qd + offset[i];
+    }
+  }
+
+  // The external wrench as a Cartesian force and torque at the end-effector body's CoM
+  // (MuJoCo's xfrc_applied convention), after the position stage.
+  void applyExternalWrench() {
+    mjtNum* xfrc = d->xfrc_applied + 6 * ee_body;
+    const Matrix3d& r = map.base_in_world.rotation;
+    const Vector3d force = r * external_wrench.head<3>();
+    const Vector3d arm = endEffectorWorld() - detail::toVector(d->xipos + 3 * ee_body);
+    const Vector3d torque = r * external_wrench.tail<3>() + arm.cross(force);
+    for (int k = 0; k < 3; ++k) {
+      xfrc[k] = force[k];
+      xfrc[3 + k] = torque[k];
+    }
+  }
+
+  // One physics step: position and velocity stages, then the joint forces of this state.
+  void physicsStep() {
+    mj_step1(m, d);
+    if (options.firmware_gravity_compensation) firmwareGravity();
+    if (use_friction) friction();
+    for (int i = 0; i < dof; ++i) {
+      d->qfrc_applied[map.dof_adr[i]] = tau_cmd[i] + tau_firmware[i] - tau_friction[i];
+    }
+    applyExternalWrench();
+    mj_step2(m, d);
+  }
+
+  // J^T of a world force and torque acting on `body` at `point` (world), added to tau.
+  void addJointTorque(int body, const mjtNum* point, const Vector3d& force,
+                      const Vector3d& torque) {
+    const int nv = m->nv;
+    mj_jac(m, d, jacp.data(), jacr.data(), point, body);
+    for (int i = 0; i < dof; ++i) {
+      const int v = map.dof_adr[i];
+      double sum = 0.0;
+      for (int k = 0; k < 3; ++k) sum += jacp[k * nv + v] * force[k] + jacr[k * nv + v] * torque[k];
+      tau_external[i] += sum;
+    }
+  }
+
+  // tau_external and the F/T wrench from the contacts of the last forward pass (its
+  // kinematics are still in d) and the external wrench.
+  void contactOutputs() {
+    tau_external.setZero(dof);
+    Vector3d force_sum = Vector3d::Zero();
+    Vector3d torque_sum = Vector3d::Zero();  // about the end-effector origin, world axes
+    const Vector3d ee = endEffectorWorld();
+    const int ee_weld = m->body_weldid[ee_body];
+    for (int c = 0; c < d->ncon; ++c) {
+      const mjContact& contact = d->contact[c];
+      const int b1 = m->geom_bodyid[contact.geom1];
+      const int b2 = m->geom_bodyid[contact.geom2];
+      if (moving(b1) == moving(b2)) continue;  // static pair, or inside the arm
+      mjtNum local[6];
+      mj_contactForce(m, d, c, local);
+      // Contact frame rows: normal (from geom1 to geom2), then the tangents. The force
+      // acts on geom2 as given and on geom1 opposite.
+      Vector3d force = Vector3d::Zero();
+      Vector3d torque = Vector3d::Zero();
+      for (int k = 0; k < 3; ++k) {
+        const Vector3d axis = detail::toVector(contact.frame + 3 * k);
+        force += local[k] * axis;
+        torque += local[3 + k] * axis;
+      }
+      const bool arm_is_first = moving(b1);
+      if (arm_is_first) {
+        force = -force;
+        torque = -torque;
+      }
+      const int body = arm_is_first ? b1 : b2;
+      addJointTorque(body, contact.pos, force, torque);
+      if (m->body_weldid[body] == ee_weld) {
+        force_sum += force;
+        torque_sum += torque + (detail::toVector(contact.pos) - ee).cross(force);
+      }
+    }
+    const Matrix3d& r = map.base_in_world.rotation;
+    if (external_wrench.squaredNorm() > 0.0) {
+      const mjtNum point[3] = {ee.x(), ee.y(), ee.z()};
+      addJointTorque(ee_body, point, r * external_wrench.head<3>(), r * external_wrench.tail<3>());
+    }
+    wrench.head<3>() = r.transpose() * force_sum + external_wrench.head<3>();
+    wrench.tail<3>() = r.transpose() * torque_sum + external_wrench.tail<3>();
+  }
+
+  void setRest(const VectorX& q, const VectorX* qd) {
+    for (int v = 0; v < m->nv; ++v) {
+      d->qvel[v] = 0.0;
+      d->qacc_warmstart[v] = 0.0;
+      d->qfrc_applied[v] = 0.0;
+    }
+    for (int i = 0; i < dof; ++i) {
+      d->qpos[map.qpos_adr[i]] = q[i];
+      if (qd != nullptr) d->qvel[map.dof_adr[i]] = (*qd)[i];
+    }
+    // The outputs at this state under zero command (the firmware's gravity applied).
+    tau_cmd.setZero(dof);
+    tau_firmware.setZero(dof);
+    tau_friction.setZero(dof);
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+    if (options.firmware_gravity_compensation) firmwareGravity();
+    for (int i = 0; i < dof; ++i) d->qfrc_applied[map.dof_adr[i]] = tau_firmware[i];
+    applyExternalWrench();
+    mj_forward(m, d);
+    contactOutputs();
+  }
+
+  double noise(double std) { return std > 0.0 ? std * normal(rng) : 0.0; }
+
+  std::string path;
+  PlantOptions options;
+  int dof = 0;
+  ::mjModel* m = nullptr;
+  ::mjData* d = nullptr;
+  detail::MujocoAlignment map;
+  int ee_body = 0;
+  Transform ee_in_body;               // end-effector frame in the MuJoCo body frame
+  std::vector<bool> carries_payload;  // per joint: the end-effector body is downstream
+  std::vector<mjtNum> jacp, jacr;     // 3 x nv each
+
+  bool use_friction = false;
+  VectorX fp1, fp2, fp3, viscous, offset;
+  VectorX tau_cmd, tau_firmware, tau_friction;  // last applied
+  Vector6 external_wrench = Vector6::Zero();    // base frame, about the end-effector origin
+
+  // Outputs of the last physics step.
+  VectorX tau_external;
+  Vector6 wrench = Vector6::Zero();
+
+  std::mt19937 rng;
+  std::normal_distribution<double> normal{0.0, 1.0};
+  const char* error = "";
+};
+
+MujocoPlant::MujocoPlant(const std::string& mjcf_path, const Model& model,
+                         const PlantOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.path = mjcf_path;
+  s.options = options;
+  s.dof = model.dof();
+  const int dof = s.dof;
+
+  if (!(options.period > 0.0) || !std::isfinite(options.period)) {
+    throw std::invalid_argument("plant option period: " + std::to_string(options.period) +
+                                " s must be > 0");
+  }
+  if (options.substeps < 1) {
+    throw std::invalid_argument("plant option substeps: " + std::to_string(options.substeps) +
+                                " must be >= 1");
+  }
+  requireNonNegative(options.payload_mass, "payload_mass");
+  requireNonNegative(options.noise_q, "noise_q");
+  requireNonNegative(options.noise_qd, "noise_qd");
+  requireNonNegative(options.noise_tau, "noise_tau");
+  requireNonNegative(options.scene_distance, "scene_distance");
+  if (!options.payload_com.allFinite()) {
+    throw std::invalid_argument("plant option payload_com: must be finite");
+  }
+  if (options.scene != "none" && options.scene != "floor" && options.scene != "table" &&
+      options.scene != "wall") {
+    throw std::invalid_argument("plant option scene: '" + options.scene +
+                                "' is not one of none, floor, table, wall");
+  }
+  if (options.home.size() != 0 && options.home.size() != dof) {
+    throw std::invalid_argument("plant option home: " + std::to_string(options.home.size()) +
+                                " values, expected " + std::to_string(dof) + " or none");
+  }
+  if (model.end_effector < 0 || model.frames[model.end_effector].joint < 0) {
+    throw std::invalid_argument("MujocoPlant: the model (" + model.source +
+                                ") has no end-effector frame on a moving body");
+  }
+  const control::FrictionParameters& f = options.true_friction;
+  s.fp1 = perJoint(f.fp1, dof, "fp1");
+  s.fp2 = perJoint(f.fp2, dof, "fp2");
+  s.fp3 = perJoint(f.fp3, dof, "fp3");
+  s.viscous = perJoint(f.viscous, dof, "viscous");
+  s.offset = perJoint(f.offset, dof, "offset");
+  s.use_friction = options.friction;
+  s.tau_cmd.setZero(dof);
+  s.tau_firmware.setZero(dof);
+  s.tau_friction.setZero(dof);
+  s.tau_external.setZero(dof);
+  s.rng.seed(options.seed);
+  const VectorX home = options.home.size() == dof ? options.home : VectorX::Zero(dof);
+  if (!home.allFinite()) throw std::invalid_argument("plant option home: must be finite");
+  if (mju_user_warning == nullptr) mju_user_warning = warnOnStderr;
+
+  char error[1024] = "";
+  s.m = mj_loadXML(mjcf_path.c_str(), nullptr, error, sizeof(error));
+  if (s.m == nullptr) {
+    throw std::runtime_error("MuJoCo cannot load MJCF '" + mjcf_path + "': " + error);
+  }
+  s.d = mj_makeData(s.m);
+  s.map = detail::alignWithModel(s.m, s.d, model, mjcf_path);
+  const Frame& ee_frame = model.frames[model.end_effector];
+  const int ee_joint = ee_frame.joint;
+  s.ee_in_body = s.map.body_in_joint[ee_joint].inverse() * ee_frame.placement;
+  s.ee_body = s.map.body[ee_joint];
+
+  if (options.scene == "table" || options.scene == "wall") {
+    // Place the scene from the end effector at home, then compile the robot with it.
+    for (int i = 0; i < dof; ++i) s.d->qpos[s.map.qpos_adr[i]] = home[i];
+    mj_kinematics(s.m, s.d);
+    const Vector3d up = -detail::toVector(s.m->opt.gravity).normalized();
+    const detail::SceneBox box =
+        detail::sceneBox(options.scene, s.endEffectorWorld(), s.map.base_in_world.translation, up,
+                         options.scene_distance);
+    mj_deleteData(s.d);
+    mj_deleteModel(s.m);
+    s.d = nullptr;
+    s.m = detail::loadWithScene(mjcf_path, box);
+    s.d = mj_makeData(s.m);
+    s.map = detail::alignWithModel(s.m, s.d, model, mjcf_path);
+  }
+  ::mjModel* m = s.m;
+
+  // The arm's geoms touch the world's (floor, scene) but never each other.
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (s.moving(m->geom_bodyid[g]) && (m->geom_contype[g] | m->geom_conaffinity[g]) != 0) {
+      m->geom_contype[g] = 1;
+      m->geom_conaffinity[g] = 0;
+    }
+  }
+
+  // Inertias: the model's (checked equal to the MJCF's) in double-precision principal axes.
+  std::vector<BodyInertia> bodies;
+  for (const Joint& joint : model.joints) bodies.push_back(joint.body);
+  detail::setBodyInertias(m, s.map, bodies);
+
+  if (options.payload_mass > 0.0) {
+    // A point mass at payload_com (end-effector frame) merged into the end-effector body.
+    BodyInertia& body = bodies[ee_joint];
+    const double mp = options.payload_mass;
+    const Vector3d p = ee_frame.placement.apply(options.payload_com);  // joint frame
+    const double mass = body.mass + mp;
+    const Vector3d com = (body.mass * body.com + mp * p) / mass;
+    const auto parallel = [](double mass_k, const Vector3d& offset_k) {
+      return Matrix3d(mass_k * (offset_k.squaredNorm() * Matrix3d::Identity() -
+                                offset_k * offset_k.transpose()));
+    };
+    body.inertia_com =
+        body.inertia_com + parallel(body.mass, body.com - com) + parallel(mp, p - com);
+    body.mass = mass;
+    body.com = com;
+    detail::setBodyInertias(m, s.map, bodies);
+  }
+
+  s.carries_payload.assign(dof, false);
+  for (int i = 0; i < dof; ++i) {
+    for (int b = s.ee_body; b > 0; b = m->body_parentid[b]) {
+      if (b == s.map.body[i]) s.carries_payload[i] = true;
+    }
+  }
+  // Scene "none": free space, no contact at all (and no collision detection to pay for).
+  if (options.scene == "none") m->opt.disableflags |= mjDSBL_CONTACT;
+  m->opt.timestep = options.period / options.substeps;
+  s.jacp.assign(static_cast<size_t>(3 * m->nv), 0.0);
+  s.jacr.assign(static_cast<size_t>(3 * m->nv), 0.0);
+
+  // The arm at home must clear the world's geoms (scene by kSceneClearance).
+  const int scene_geom = mj_name2id(m, mjOBJ_GEOM, detail::kSceneGeomName);
+  const double saved_margin = scene_geom >= 0 ? m->geom_margin[scene_geom] : 0.0;
+  if (scene_geom >= 0) m->geom_margin[scene_geom] = kSceneClearance;
+  mj_resetData(m, s.d);
+  for (int i = 0; i < dof; ++i) s.d->qpos[s.map.qpos_adr[i]] = home[i];
+  mj_fwdPosition(m, s.d);
+  if (scene_geom >= 0) m->geom_margin[scene_geom] = saved_margin;
+  for (int c = 0; c < s.d->ncon; ++c) {
+    const mjContact& contact = s.d->contact[c];
+    if (s.moving(m->geom_bodyid[contact.geom1]) == s.moving(m->geom_bodyid[contact.geom2])) {
+      continue;
+    }
+    std::ostringstream why;
+    why << "MJCF '" << mjcf_path << "': at the home configuration the arm's geom '"
+        << geomName(m, contact.geom1) << "' touches '" << geomName(m, contact.geom2) << "'";
+    if (scene_geom >= 0) {
+      why << " (scene " << options.scene << " " << options.scene_distance
+          << " m from the end effector needs " << kSceneClearance << " m clearance; "
+          << "change scene_distance or home)";
+    }
+    throw std::runtime_error(why.str());
+  }
+  s.setRest(home, nullptr);
+}
+
+MujocoPlant::~MujocoPlant() = default;
+
+std::string MujocoPlant::name() const { return "sim"; }
+int MujocoPlant::dof() const { return impl_->dof; }
+bool MujocoPlant::freeRunning() const { return impl_->options.free_running; }
+std::string MujocoPlant::lastError() const { return impl_->error; }
+const PlantOptions& MujocoPlant::options() const { return impl_->options; }
+mjModel_* MujocoPlant::mjModel() const { return impl_->m; }
+mjData_* MujocoPlant::mjData() const { return impl_->d; }
+
+void MujocoPlant::start(const loop::BackendState& initial) {
+  Impl& s = *impl_;
+  const int dof = s.dof;
+  if (initial.q.size() != 0 && initial.q.size() != dof) {
+    throw std::invalid_argument("MujocoPlant::start: initial q has " +
+                                std::to_string(initial.q.size()) + " values, the arm has " +
+                                std::to_string(dof) + " joints");
+  }
+  if (initial.qd.size() != 0 && initial.qd.size() != dof) {
+    throw std::invalid_argument("MujocoPlant::start: initial qd has " +
+                                std::to_string(initial.qd.size()) + " values, the arm has " +
+                                std::to_string(dof) + " joints");
+  }
+  if (!initial.q.allFinite() || !initial.qd.allFinite() || !std::isfinite(initial.time)) {
+    throw std::invalid_argument("MujocoPlant::start: the initial state is not finite");
+  }
+  VectorX q(dof);
+  for (int i = 0; i < dof; ++i) q[i] = s.d->qpos[s.map.qpos_adr[i]];
+  if (initial.q.size() == dof) q = initial.q;
+  s.setRest(q, initial.qd.size() == dof ? &initial.qd : nullptr);
+  s.d->time = initial.time;
+  s.error = "";
+}
+
+void MujocoPlant::setConfiguration(const VectorX& q) {
+  Impl& s = *impl_;
+  if (q.size() != s.dof || !q.allFinite()) {
+    throw std::invalid_argument("MujocoPlant::setConfiguration: expected " + std::to_string(s.dof) +
+                                " finite joint positions, got " + std::to_string(q.size()));
+  }
+  s.setRest(q, nullptr);
+}
+
+void MujocoPlant::setExternalWrench(const Vector6& wrench) noexcept {
+  impl_->external_wrench = wrench.allFinite() ? wrench : Vector6::Zero();
+}
+
+loop::BackendStatus MujocoPlant::read(loop::BackendState& state) noexcept {
+  Impl& s = *impl_;
+  const int dof = s.dof;
+  const PlantOptions& o = s.options;
+  state.time = s.d->time;
+  state.q.resize(dof);
+  state.qd.resize(dof);
+  state.tau_measured.resize(dof);
+  state.tau_external.resize(dof);
+  for (int i = 0; i < dof; ++i) {
+    state.q[i] = s.d->qpos[s.map.qpos_adr[i]] + s.noise(o.noise_q);
+    state.qd[i] = s.d->qvel[s.map.dof_adr[i]] + s.noise(o.noise_qd);
+    state.tau_measured[i] = s.tau_cmd[i] + s.tau_firmware[i] + s.noise(o.noise_tau);
+    state.tau_external[i] = s.tau_external[i] + s.noise(o.noise_tau);
+  }
+  state.wrench = s.wrench;
+  state.has_wrench = true;
+  return loop::BackendStatus::kOk;
+}
+
+loop::BackendStatus MujocoPlant::write(const VectorX& tau) noexcept {
+  Impl& s = *impl_;
+  if (tau.size() != s.dof) {
+    s.error = "the torque command does not have one value per joint";
+    return loop::BackendStatus::kError;
+  }
+  if (!tau.allFinite()) {
+    s.error = "the torque command is not finite";
+    return loop::BackendStatus::kError;
+  }
+  s.tau_cmd = tau;
+  for (int k = 0; k < s.options.substeps; ++k) s.physicsStep();
+  s.contactOutputs();
+  // MuJoCo resets the state (to qpos0) when it meets a non-finite position, velocity or
+  // acceleration: that is a diverged simulation, not a state to report. (It counts the
+  // event after the reset, so the counters are cleared here to see the next one.)
+  mjWarningStat* w = s.d->warning;
+  if (w[mjWARN_BADQPOS].number + w[mjWARN_BADQVEL].number + w[mjWARN_BADQACC].number > 0) {
+    w[mjWARN_BADQPOS].number = w[mjWARN_BADQVEL].number = w[mjWARN_BADQACC].number = 0;
+    s.error = "the simulation diverged (non-finite joint state or acceleration) and was reset";
+    return loop::BackendStatus::kError;
+  }
+  return loop::BackendStatus::kOk;
+}
+
+void MujocoPlant::stop() noexcept { impl_->tau_cmd.setZero(impl_->dof); }
+
+VectorX MujocoPlant::gravityTorque(const VectorX& q) const {
+  const Impl& s = *impl_;
+  if (q.size() != s.dof || !q.allFinite()) {
+    throw std::invalid_argument("MujocoPlant::gravityTorque: expected " + std::to_string(s.dof) +
+                                " finite joint positions, got " + std::to_string(q.size()));
+  }
+  ::mjData* d = mj_makeData(s.m);
+  for (int i = 0; i < s.dof; ++i) d->qpos[s.map.qpos_adr[i]] = q[i];
+  mj_kinematics(s.m, d);
+  mj_comPos(s.m, d);
+  mj_comVel(s.m, d);
+  mj_rne(s.m, d, 0, d->qfrc_bias);
+  VectorX g(s.dof);
+  for (int i = 0; i < s.dof; ++i) g[i] = d->qfrc_bias[s.map.dof_adr[i]];
+  mj_deleteData(d);
+  return g;
+}
+
+}  // namespace crisp::sim

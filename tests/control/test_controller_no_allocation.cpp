@@ -1,0 +1,142 @@
+// Controller::update runs on the 1 kHz path: it must never touch the heap. Every malloc
+// and operator new in this binary is counted (as in tests/test_no_allocation.cpp).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <random>
+
+#include "control_test_support.hpp"
+#include "crisp/algorithms/lie.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*);
+
+void* malloc(std::size_t size) {
+  ++g_allocations;
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  ++g_allocations;
+  return __libc_calloc(count, size);
+}
+void* realloc(void* p, std::size_t size) {
+  ++g_allocations;
+  return __libc_realloc(p, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  ++g_allocations;
+  return __libc_memalign(alignment, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  ++g_allocations;
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  ++g_allocations;
+  *out = __libc_memalign(alignment, size);
+  return *out == nullptr ? 12 /* ENOMEM */ : 0;
+}
+void free(void* p) { __libc_free(p); }
+}
+
+void* operator new(std::size_t size) {
+  if (void* p = malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { free(p); }
+void operator delete[](void* p) noexcept { free(p); }
+void operator delete(void* p, std::size_t) noexcept { free(p); }
+void operator delete[](void* p, std::size_t) noexcept { free(p); }
+
+namespace crisp::control {
+namespace {
+
+// Every term and safety stage on.
+ControllerParameters fullParameters(const Model& model, bool operational_space,
+                                    NullspaceProjector projector) {
+  ControllerParameters p = defaultParameters(model);
+  p.use_operational_space = operational_space;
+  p.nullspace.projector = projector;
+  p.use_gravity_compensation = p.use_coriolis_compensation = p.use_friction = true;
+  p.joint_limit_repulsion.enabled = true;
+  p.filter = {0.1, 0.9, 0.8, 0.9};
+  p.admittance.enabled = true;
+  return p;
+}
+
+TEST(ControllerNoAllocation, UpdateNeverTouchesTheHeap) {
+  for (const crisp::test::RobotFrames& robot : crisp::test::kRobots) {
+    const Model model = crisp::test::loadRobot(robot);
+    std::mt19937 rng(17);
+    // States and targets prepared before counting.
+    constexpr int kSamples = 256;
+    std::vector<RobotState> states(kSamples);
+    std::vector<Targets> targets(kSamples);
+    for (int s = 0; s < kSamples; ++s) {
+      const VectorX q = crisp::test::randomConfiguration(model, rng);
+      states[s] = test::makeState(q, crisp::test::randomVector(model.dof(), 1.0, rng));
+      states[s].has_wrench = true;
+      states[s].wrench = Vector6::Random() * 5.0;
+      states[s].tau_measured = crisp::test::randomVector(model.dof(), 5.0, rng);
+      targets[s].pose = test::endEffectorPose(model, crisp::test::randomConfiguration(model, rng));
+      targets[s].q = crisp::test::randomConfiguration(model, rng);
+      targets[s].qd = crisp::test::randomVector(model.dof(), 0.1, rng);
+      targets[s].wrench = Vector6::Random();
+      targets[s].has_stiffness = s % 2 == 0;
+      targets[s].stiffness = Vector6::Constant(800.0);
+    }
+    struct Variant {
+      bool osc;
+      NullspaceProjector projector;
+      FeedbackMode feedback;
+    };
+    for (const Variant v : {Variant{true, NullspaceProjector::kDynamic, FeedbackMode::kOff},
+                            Variant{false, NullspaceProjector::kKinematic, FeedbackMode::kJoint},
+                            Variant{false, NullspaceProjector::kNone, FeedbackMode::kWrench}}) {
+      ControllerParameters p = fullParameters(model, v.osc, v.projector);
+      p.feedback.mode = v.feedback;
+      Controller controller;
+      controller.configure(model, p);
+      controller.reset(states[0]);
+      ControllerParameters changed = p;
+      changed.task.stiffness *= 0.5;
+      const long before = g_allocations.load();
+      double sink = 0.0;
+      for (int k = 0; k < 12000; ++k) {
+        const ControllerOutput& out =
+            controller.update(states[k % kSamples], targets[(k * 7) % kSamples], 1e-3);
+        sink += out.tau[0];
+        if (k == 6000) controller.setParameters(changed);  // valid: must not allocate either
+      }
+      // Invalid input takes the hold path: no heap there either.
+      RobotState broken = states[1];
+      broken.q[0] = std::numeric_limits<double>::quiet_NaN();
+      sink += controller.update(broken, targets[1], 1e-3).tau[0];
+      EXPECT_EQ(g_allocations.load() - before, 0) << robot.name;
+      EXPECT_TRUE(std::isfinite(sink)) << robot.name;
+    }
+  }
+}
+
+TEST(ControllerNoAllocation, TheCounterSeesAllocations) {
+  const long before = g_allocations.load();
+  std::vector<int> standard(1000, 1);
+  Eigen::VectorXd heap(1000);
+  heap.setZero();
+  EXPECT_GT(g_allocations.load() - before, 1);
+  EXPECT_EQ(standard[999] + static_cast<int>(heap[0]), 1);
+}
+
+}  // namespace
+}  // namespace crisp::control

@@ -1,0 +1,28 @@
+# Tests of identify/: the log reader, the differentiator, the fit, presets, the exciting
+# trajectory (test_identify); the pipeline on logs of a MuJoCo plant with known friction
+# and on the real Panda log when ../shared has it (test_identify_synthetic); the command
+# as users run it (test_identify_cli).
+crisp_add_test(test_identify test_joint_log.cpp test_differentiator.cpp test_friction_fit.cpp
+               test_friction_preset.cpp test_fourier_trajectory.cpp)
+target_link_libraries(test_identify PRIVATE crisp::identify)
+target_include_directories(test_identify PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+
+crisp_add_test(test_identify_synthetic test_identify_synthetic.cpp test_identify_real_data.cpp)
+target_link_libraries(test_identify_synthetic PRIVATE crisp::identify)
+target_include_directories(test_identify_synthetic PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+# Read only, never written; absent on machines without ../shared (the test skips).
+target_compile_definitions(test_identify_synthetic PRIVATE
+                           CRISP_SHARED_DATASETS="${CMAKE_SOURCE_DIR}/../shared/datasets")
+
+crisp_add_test(test_identify_cli test_identify_cli.cpp)
+target_link_libraries(test_identify_cli PRIVATE crisp::identify nlohmann_json::nlohmann_json)
+target_include_directories(test_identify_cli PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_compile_definitions(test_identify_cli PRIVATE CRISP_BINARY="$<TARGET_FILE:crisp>")
+add_dependencies(test_identify_cli crisp)
+
+# Not a test: writes long simulated logs for the benchmark of the whole command.
+add_executable(make_synthetic_log make_synthetic_log.cpp)
+target_link_libraries(make_synthetic_log PRIVATE GTest::gtest crisp::core crisp::sim crisp::identify)
+target_include_directories(make_synthetic_log PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                                                      ${CMAKE_SOURCE_DIR}/tests)
+target_compile_definitions(make_synthetic_log PRIVATE CRISP_DATA_DIR="${CRISP_SOURCE_DATA_DIR}")

@@ -1,0 +1,177 @@
+// The tick never touches the heap: every malloc and operator new made on the loop thread
+// between its first and last tick is counted, over more than 10,000 ticks in which targets
+// and parameters arrive, the watchdog trips and resumes, the log ring fills, and a fault
+// puts the loop into its safe state: with the MuJoCo plant and the CRISP controller, and
+// with test doubles (which also exercise what the controller never flags).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <thread>
+
+#include "crisp/loop/control_loop.hpp"
+#include "loop_test_support.hpp"
+#include "sim_loop_support.hpp"
+
+namespace {
+thread_local bool t_counting = false;
+std::atomic<long> g_loop_allocations{0};
+inline void count() {
+  if (t_counting) g_loop_allocations.fetch_add(1, std::memory_order_relaxed);
+}
+void beginCounting() { t_counting = true; }
+void endCounting() { t_counting = false; }
+}  // namespace
+
+// glibc lets a program replace malloc and forward to its __libc_ entry points.
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*);
+
+void* malloc(std::size_t size) {
+  count();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  count();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  count();
+  return __libc_realloc(p, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  count();
+  return __libc_memalign(alignment, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  count();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  count();
+  *out = __libc_memalign(alignment, size);
+  return *out == nullptr ? 12 /* ENOMEM */ : 0;
+}
+void free(void* p) { __libc_free(p); }
+}
+
+void* operator new(std::size_t size) {
+  if (void* p = malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { free(p); }
+void operator delete[](void* p) noexcept { free(p); }
+void operator delete(void* p, std::size_t) noexcept { free(p); }
+void operator delete[](void* p, std::size_t) noexcept { free(p); }
+
+namespace crisp::loop {
+namespace {
+
+TEST(LoopAllocation, TheCounterSeesAllocationsOnTheCountingThreadOnly) {
+  const long before = g_loop_allocations.load();
+  beginCounting();
+  void* volatile p = std::malloc(64);
+  std::free(p);
+  auto* volatile q = new int(3);
+  delete q;
+  endCounting();
+  EXPECT_EQ(g_loop_allocations.load() - before, 2);
+  std::thread other([] { delete new int(4); });  // not counting there
+  other.join();
+  EXPECT_EQ(g_loop_allocations.load() - before, 2);
+}
+
+TEST(LoopAllocation, TwentyThousandTicksWithEveryEventAllocateNothing) {
+  const Model model = test::loadFr3();
+  test::FakeBackend backend(7, 1000, /*free_running=*/true);
+  test::FakeLaw law(7, 1000);
+  LoopConfig config;
+  config.max_ticks = 20000;
+  config.safety.safe_damping = VectorX::Constant(7, 10.0);
+  config.watchdog.timeout_s = {0.05, 0.05, 0.05, 0.05};
+  config.log_capacity = 1024;  // never drained: fills, then counts drops
+  config.on_ticks_begin = beginCounting;
+  config.on_ticks_end = endCounting;
+  ScheduledTarget a, b;
+  a.t = 0.0;
+  a.has_pose = true;
+  b = a;
+  b.t = 1.0;
+  b.pose.translation.x() = 0.4;
+  b.has_joint = true;
+  b.q = test::fr3Home();
+  const TargetSchedule schedule({a, b}, 2.0);
+  config.schedule = &schedule;
+  ControlLoop loop(model, backend, law, config);
+  control::ControllerParameters parameters;
+  parameters.max_delta_tau = 0.3;
+  backend.on_read = [&](long tick, BackendState& state) {
+    // Published from the loop thread itself here (the only writer of these mailboxes), so
+    // that the tick taking them is known; the publish side is counted too.
+    if (tick % 3000 == 100) {
+      loop.publishPose(loop.initialPose());
+      loop.publishJoint({test::fr3Home(), VectorX::Zero(7)});
+      loop.publishWrench(Vector6::Zero());
+      loop.publishStiffness(Vector6::Constant(100.0));
+      loop.publishParameters(parameters);
+    }
+    if (tick == 19000) state.q[0] = std::nan("");
+  };
+  const long before = g_loop_allocations.load();
+  loop.start();
+  loop.join();
+  const LoopStatistics& s = loop.statistics();
+  EXPECT_EQ(s.ticks, 20000u);
+  EXPECT_GT(s.watchdog_events[0], 0u);
+  EXPECT_GT(s.parameter_swaps, 0u);
+  EXPECT_GT(s.ring_drops, 0u);
+  EXPECT_TRUE(s.faulted());
+  EXPECT_EQ(g_loop_allocations.load() - before, 0);
+}
+
+TEST(LoopAllocation, TwelveThousandTicksOfControllerAndMujocoPlantAllocateNothing) {
+  test::SimLoop sim("cartesian_impedance");
+  sim.config.max_ticks = 12000;
+  sim.config.watchdog.timeout_s = {0.05, 0.05, 0.05, 0.05};
+  sim.config.log_capacity = 1024;
+  sim.config.wait_for_log_space = false;  // nobody drains: the ring fills and counts drops
+  sim.config.on_ticks_begin = beginCounting;
+  sim.config.on_ticks_end = endCounting;
+  const TargetSchedule schedule = demoSchedule("figure-eight", sim.homePose(), 10.0);
+  sim.config.schedule = &schedule;
+  ControlLoop loop(sim.model, *sim.backend, *sim.law, sim.config);
+  control::ControllerParameters stiffer = sim.preset.parameters;
+  stiffer.task.stiffness.head<3>().setConstant(800.0);
+  Transform pose = sim.homePose();
+  pose.translation.z() += 0.02;
+  sim.backend->on_read = [&](long tick, BackendState& state) {
+    if (tick % 2500 == 300) {
+      loop.publishPose(pose);  // then silent: the watchdog holds 50 ms later
+      loop.publishJoint({test::fr3Home(), VectorX::Zero(7)});
+      loop.publishWrench(Vector6::Zero());
+      loop.publishStiffness(Vector6::Constant(300.0));
+    }
+    if (tick == 6000) loop.publishParameters(stiffer);
+    if (tick == 11500) state.q[5] = std::nan("");
+  };
+  const long before = g_loop_allocations.load();
+  loop.start();
+  loop.join();
+  const LoopStatistics& s = loop.statistics();
+  EXPECT_EQ(s.ticks, 12000u);
+  EXPECT_GE(s.watchdog_events[0], 4u);
+  EXPECT_EQ(s.parameter_swaps, 1u);
+  EXPECT_GT(s.ring_drops, 0u);
+  ASSERT_TRUE(s.faulted());
+  EXPECT_EQ(s.faults[0].tick, 11500u);
+  EXPECT_EQ(g_loop_allocations.load() - before, 0);
+}
+
+}  // namespace
+}  // namespace crisp::loop

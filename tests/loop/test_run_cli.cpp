@@ -1,0 +1,242 @@
+// `crisp run` as users' scripts see it: the JSON summary, the log CSV (one row per tick,
+// parsing back), a clean stop on SIGINT, and errors for bad input before anything starts.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+extern char** environ;
+
+namespace crisp {
+namespace {
+
+struct CommandResult {
+  int exit_code;
+  std::string out;
+};
+
+// out: stdout and stderr, or stdout alone with stderr_to set (a file for stderr).
+CommandResult crisp(const std::string& arguments, const std::string& input = "",
+                    const std::string& stderr_to = "") {
+  std::string command = std::string(CRISP_BINARY) + " " + arguments +
+                        (stderr_to.empty() ? " 2>&1" : " 2>" + stderr_to);
+  if (!input.empty()) command = "printf '%s' '" + input + "' | " + command;
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (std::size_t got = fread(buffer.data(), 1, buffer.size(), pipe))
+    out.append(buffer.data(), got);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// stdout only, parsed.
+nlohmann::json runJson(const std::string& arguments, int expected_exit = 0,
+                       const std::string& input = "") {
+  const std::string err = testing::TempDir() + "crisp_run_stderr.txt";
+  const CommandResult run = crisp(arguments + " --json", input, err);
+  EXPECT_EQ(run.exit_code, expected_exit) << run.out;
+  return nlohmann::json::parse(run.out);
+}
+
+std::string temp(const std::string& name) { return testing::TempDir() + name; }
+
+void writeFile(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+};
+
+Csv readCsv(const std::string& path) {
+  Csv csv;
+  std::ifstream file(path);
+  std::string line, field;
+  std::getline(file, line);
+  std::stringstream header(line);
+  while (std::getline(header, field, ',')) csv.header.push_back(field);
+  while (std::getline(file, line)) {
+    std::vector<double> row;
+    std::stringstream stream(line);
+    while (std::getline(stream, field, ',')) row.push_back(std::stod(field));
+    csv.rows.push_back(row);
+  }
+  return csv;
+}
+
+std::vector<std::string> expectedColumns(int n) {
+  std::vector<std::string> columns = {"t"};
+  for (const char* prefix : {"q", "qd", "tau", "tau_cmd"})
+    for (int i = 1; i <= n; ++i) columns.push_back(std::string(prefix) + std::to_string(i));
+  for (const char* pose : {"target_", "ee_"})
+    for (const char* axis : {"x", "y", "z", "qx", "qy", "qz", "qw"})
+      columns.push_back(std::string(pose) + axis);
+  for (const char* name : {"e_x", "e_y", "e_z", "e_rx", "e_ry", "e_rz", "position_error",
+                           "rotation_error", "flags", "tick", "wakeup_latency_us", "compute_us"})
+    columns.push_back(name);
+  return columns;
+}
+
+TEST(RunCli, TheFigureEightDemoReportsItsTrackingAndEveryDocumentedKey) {
+  const nlohmann::json r =
+      runJson("run --robot fr3 --demo figure-eight --target-rate 10 --duration 3 --fast");
+  EXPECT_EQ(r["ticks"], 3000);
+  EXPECT_DOUBLE_EQ(r["duration_s"].get<double>(), 3.0);
+  for (const char* key :
+       {"position_rms_m", "position_max_m", "rotation_rms_rad", "rotation_max_rad"})
+    ASSERT_TRUE(r["tracking"].contains(key)) << key;
+  // The arm moved (the pattern is 5 cm in amplitude) and followed within a centimetre.
+  EXPECT_GT(r["tracking"]["position_max_m"].get<double>(), 1e-3);
+  EXPECT_LT(r["tracking"]["position_rms_m"].get<double>(), 0.01);
+  for (const char* histogram : {"wakeup_latency_us", "compute_us"})
+    for (const char* key : {"p50", "p99", "p999", "max"})
+      ASSERT_TRUE(r["loop"][histogram].contains(key)) << histogram << " " << key;
+  EXPECT_TRUE(r["loop"].contains("overruns"));
+  EXPECT_TRUE(r["faults"].is_array());
+  EXPECT_TRUE(r["faults"].empty());
+  EXPECT_EQ(r["ring_drops"], 0);
+  EXPECT_EQ(r["stopped_by"], "duration");
+  EXPECT_EQ(r["preset"], "cartesian_impedance");
+  // Targets at 10 Hz: no torque step beyond the preset's 0.5 Nm per tick.
+  EXPECT_LE(r["max_torque_step_nm"].get<double>(), 0.5 + 1e-9);
+}
+
+TEST(RunCli, SigintStopsCleanlyWithACompleteLogThatParsesBack) {
+  const std::string log = temp("crisp_run_sigint.csv");
+  const std::string out = temp("crisp_run_sigint.json");
+  std::remove(log.c_str());
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  std::vector<std::string> args = {CRISP_BINARY, "run",   "--robot", "fr3",   "--demo",
+                                   "circle",     "--log", log,       "--json"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, CRISP_BINARY, &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  // Real time, no duration: it runs until the signal.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+
+  std::ifstream json_file(out);
+  const nlohmann::json r = nlohmann::json::parse(json_file);
+  EXPECT_EQ(r["stopped_by"], "signal");
+  const std::uint64_t ticks = r["ticks"];
+  EXPECT_GT(ticks, 200u);
+  EXPECT_EQ(r["log"]["rows"], ticks);
+  EXPECT_EQ(r["ring_drops"], 0);
+
+  const Csv csv = readCsv(log);
+  EXPECT_EQ(csv.header, expectedColumns(7));
+  ASSERT_EQ(csv.rows.size(), ticks);  // rows = ticks: nothing lost
+  const std::size_t tick_column = csv.header.size() - 3;
+  for (std::size_t k = 0; k < csv.rows.size(); ++k) {
+    ASSERT_EQ(csv.rows[k].size(), csv.header.size()) << "row " << k;
+    EXPECT_EQ(csv.rows[k][tick_column], static_cast<double>(k));
+    EXPECT_NEAR(csv.rows[k][0], static_cast<double>(k) * 1e-3, 1e-12);
+    for (double v : csv.rows[k]) ASSERT_TRUE(std::isfinite(v)) << "row " << k;
+  }
+  // The commanded torque is what was applied; in the sim the measured torque adds the
+  // firmware's gravity torque (Franka), which is large on joint 2 at home.
+  EXPECT_GT(std::abs(csv.rows.back()[15 + 1] - csv.rows.back()[22 + 1]), 1.0);
+}
+
+TEST(RunCli, JointTargetsFromACsvAreReached) {
+  const std::string targets = temp("crisp_run_joints.csv");
+  writeFile(targets,
+            "t,q1,q2,q3,q4,q5,q6,q7\n"
+            "0.2,0.1,-0.7,0.1,-2.3,0.1,1.6,0.8\n");
+  const std::string log = temp("crisp_run_joints_log.csv");
+  const nlohmann::json r = runJson("run --robot fr3 --preset joint_impedance --targets " + targets +
+                                   " --duration 3 --fast --log " + log);
+  ASSERT_TRUE(r["tracking"].contains("joint_rms_rad"));
+  const Csv csv = readCsv(log);
+  const std::vector<double>& last = csv.rows.back();
+  const std::vector<double> target = {0.1, -0.7, 0.1, -2.3, 0.1, 1.6, 0.8};
+  for (int i = 0; i < 7; ++i) EXPECT_NEAR(last[1 + i], target[i], 0.02) << "q" << i + 1;
+}
+
+TEST(RunCli, StreamedTargetsAndParametersOnStdin) {
+  const nlohmann::json r = runJson(
+      "run --robot fr3 --targets - --duration 1.5 --fast", 0,
+      "{\"pose\": [0.32, 0.02, 0.47, 1, 0, 0, 0]}\n{\"parameters\": {\"task.k_pos_x\": 800}}\n");
+  EXPECT_TRUE(r["faults"].empty()) << r.dump();
+  EXPECT_FALSE(r.contains("input_error"));
+}
+
+TEST(RunCli, NaNOnStdinGoesToTheSafeStateAndFails) {
+  const nlohmann::json r = runJson("run --robot fr3 --targets - --duration 3", 1,
+                                   "{\"pose\": [0.32, 0.02, 0.47, 1, 0, 0, 0]}\n"
+                                   "{\"pose\": [0.32, NaN, 0.47, 1, 0, 0, 0]}\n");
+  ASSERT_EQ(r["faults"].size(), 1u);
+  EXPECT_EQ(r["faults"][0]["reason"], "external");
+  EXPECT_NE(r["input_error"].get<std::string>().find("stdin:2:"), std::string::npos);
+  EXPECT_EQ(r["stopped_by"], "fault");
+}
+
+TEST(RunCli, ABadTargetFileNamesItsLineAndColumnAndNothingStarts) {
+  const std::string bad = temp("crisp_run_bad.csv");
+  writeFile(bad, "t,x,y,z,qx,qy,qz,qw\n0,0.3,0,0.5,1,0,0,0\n1,0.3,nan,0.5,1,0,0,0\n");
+  CommandResult run = crisp("run --robot fr3 --targets " + bad);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.out.find(bad + ":3: column 3 (y)"), std::string::npos) << run.out;
+  EXPECT_EQ(run.out.find("ticks"), std::string::npos) << run.out;
+
+  writeFile(bad, "t,x,y,z\n0,0.3,0,0.5\n");
+  run = crisp("run --robot fr3 --targets " + bad);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.out.find(":1: the header must be"), std::string::npos) << run.out;
+
+  writeFile(bad, "t,q1,q2,q3,q4,q5,q6,q7\n0,0,0,0,0,0,0,0\n");  // q4 = 0 is beyond its limit
+  run = crisp("run --robot fr3 --targets " + bad);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.out.find(":2: column 5 (q4)"), std::string::npos) << run.out;
+}
+
+TEST(RunCli, UsageErrorsListWhatIsValid) {
+  CommandResult run = crisp("run --robot fr3 --preset nope");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.out.find("cartesian_impedance"), std::string::npos) << run.out;
+  run = crisp("run --robot fr3 --rate 50");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.out.find("--rate"), std::string::npos) << run.out;
+  run = crisp("run --robot fr3 --demo spiral");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.out.find("figure-eight"), std::string::npos) << run.out;
+  run = crisp("run --robot fr3 --backend can0");
+  EXPECT_EQ(run.exit_code, 2);
+  run = crisp("run --robot fr3 --watchdog pose=x");
+  EXPECT_EQ(run.exit_code, 2);
+  run = crisp("run --robot fr3 --targets a.csv --demo step");
+  EXPECT_EQ(run.exit_code, 2);
+}
+
+TEST(RunCli, AnOutOfRangeParameterInAConfigIsAnErrorBeforeStarting) {
+  const std::string config = temp("crisp_run_config.yaml");
+  writeFile(config, "task.k_pos_x: -5\n");
+  const CommandResult run = crisp("run --robot fr3 --config " + config + " --duration 1");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.out.find("k_pos_x"), std::string::npos) << run.out;
+  EXPECT_EQ(run.out.find("ticks"), std::string::npos) << run.out;
+}
+
+}  // namespace
+}  // namespace crisp
