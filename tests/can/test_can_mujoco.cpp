@@ -34,19 +34,29 @@ TEST(EmulatedBusMujoco, HoldsTheTestArmAtHome) {
   state.qd = VectorX::Zero(7);
   backend->start(state);
   const VectorX limit = config.jointTorqueLimits();
+  // Gains the light wrist links take with a reply one period old (kd dt well below M_ii).
+  const double kp[] = {300, 300, 300, 300, 40, 40, 10};
+  const double kd[] = {20, 20, 20, 20, 2, 2, 0.5};
+  VectorX worst_joint = VectorX::Zero(7);
   double worst = 0.0;
   for (int k = 0; k < 2000; ++k) {
     ASSERT_EQ(backend->read(state), loop::BackendStatus::kOk) << k << ": " << backend->lastError();
     VectorX tau = gravity(model, data, state.q);
     for (int j = 0; j < 7; ++j) {
-      tau[j] += 200.0 * (home[j] - state.q[j]) - 20.0 * state.qd[j];
+      tau[j] += kp[j] * (home[j] - state.q[j]) - kd[j] * state.qd[j];
       tau[j] = std::clamp(tau[j], -limit[j], limit[j]);
     }
     ASSERT_EQ(backend->write(tau), loop::BackendStatus::kOk) << k;
-    if (k > 500) worst = std::max(worst, (state.q - home).cwiseAbs().maxCoeff());
+    if (k > 500) {
+      worst_joint = worst_joint.cwiseMax((state.q - home).cwiseAbs());
+      worst = worst_joint.maxCoeff();
+    }
   }
-  std::printf("MuJoCo test arm held at home: worst |q - home| %.2e rad over 1.5 s\n", worst);
-  EXPECT_LT(worst, 5e-3);
+  std::printf("MuJoCo test arm held at home: worst |q - home| %.2e rad over 1.5 s (per joint:",
+              worst);
+  for (int j = 0; j < 7; ++j) std::printf(" %.1e", worst_joint[j]);
+  std::printf(")\n");
+  EXPECT_LT(worst, 2e-3);
   backend->stop();
 }
 
