@@ -492,13 +492,13 @@ int runCommand(const RunOptions& options) {
 
   RunOutcome outcome;
   g_stop_requested.store(false);
+  installStopHandlers();
   {
     SignalsBlocked blocked;  // the threads started here leave signals to this one
     if (writer) writer->start();
     outcome.realtime = loop.start();
     if (stream) stream->start();
   }
-  installStopHandlers();
   for (const std::string& problem : outcome.realtime.problems)
     std::cerr << "crisp run: warning: " << problem << "\n";
 

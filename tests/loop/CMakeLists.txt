@@ -5,6 +5,9 @@ target_link_libraries(test_mailbox PRIVATE crisp::loop)
 crisp_add_test(test_loop test_loop.cpp)
 target_link_libraries(test_loop PRIVATE crisp::loop)
 
+crisp_add_test(test_targets test_targets.cpp)
+target_link_libraries(test_targets PRIVATE crisp::loop)
+
 # End to end: the loop, the controller with the shipped presets and the MuJoCo plant.
 crisp_add_test(test_loop_sim test_loop_sim.cpp)
 target_link_libraries(test_loop_sim PRIVATE crisp::loop crisp::presets)

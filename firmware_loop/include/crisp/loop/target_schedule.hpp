@@ -58,8 +58,9 @@ TargetSchedule parseTargetCsv(const std::string& text, const std::string& source
 
 // Built-in patterns around a start pose (usually the home pose's end effector), sampled
 // at rate_hz and held, repeating: "figure-eight" (a 0.1 m by 0.05 m lemniscate in the
-// base y-z plane, 8 s per loop), "circle" (0.05 m radius, y-z plane, 6 s), "step"
-// (3 s at +5 cm x, -5 cm y, +5 cm z and 0.2 rad about z, then 3 s back at the start).
+// base y-z plane, 8 s per loop), "circle" (0.05 m radius, y-z plane, 6 s), "step" (1 s at
+// the start, then 3 s at +5 cm x, -5 cm y, +5 cm z turned 0.2 rad about z, then 3 s back;
+// every 6 s).
 TargetSchedule demoSchedule(const std::string& name, const Transform& start, double rate_hz);
 std::vector<std::string> demoNames();
 

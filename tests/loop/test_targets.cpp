@@ -1,0 +1,173 @@
+// Scripted and streamed targets: the CSV's accepted shapes and its error messages, the
+// sample-and-hold lookup, the demo patterns and the JSON-lines reader.
+#include <gtest/gtest.h>
+
+#include "crisp/algorithms/algorithms.hpp"
+#include "crisp/algorithms/lie.hpp"
+#include "crisp/loop/control_loop.hpp"
+#include "crisp/loop/target_schedule.hpp"
+#include "crisp/loop/target_stream.hpp"
+#include "loop_test_support.hpp"
+
+namespace crisp::loop {
+namespace {
+
+const Model& fr3() {
+  static const Model model = test::loadFr3();
+  return model;
+}
+
+std::string errorOf(const std::string& text) {
+  try {
+    parseTargetCsv(text, "targets.csv", fr3());
+  } catch (const TargetError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TargetCsv, PosesJointsAndBothWithCommentsAndBlankLines) {
+  const TargetSchedule poses = parseTargetCsv(
+      "# a comment\nt, x, y, z, qx, qy, qz, qw\n\n0,0.3,0,0.5,1,0,0,0\n0.5,0.3,0.1,0.5,0,1,0,0\r\n",
+      "p.csv", fr3());
+  ASSERT_EQ(poses.samples().size(), 2u);
+  EXPECT_TRUE(poses.samples()[1].has_pose);
+  EXPECT_FALSE(poses.hasJointTargets());
+  EXPECT_NEAR(poses.samples()[1].pose.translation.y(), 0.1, 1e-15);
+  // qx = 1 (x y z w): a half turn about x.
+  EXPECT_NEAR(poses.samples()[0].pose.rotation(1, 1), -1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(poses.lastTime(), 0.5);
+
+  const TargetSchedule joints =
+      parseTargetCsv("t,q1,q2,q3,q4,q5,q6,q7\n1,0,-0.785,0,-2.356,0,1.571,0.785\n", "j.csv", fr3());
+  ASSERT_EQ(joints.samples().size(), 1u);
+  const ScheduledTarget& j = joints.samples()[0];
+  EXPECT_TRUE(j.has_joint);
+  // The pose target follows the joints: their forward kinematics.
+  ASSERT_TRUE(j.has_pose);
+  Data data(fr3());
+  const Transform fk = framePose(fr3(), data, j.q, fr3().end_effector);
+  EXPECT_LT((fk.translation - j.pose.translation).norm(), 1e-12);
+
+  const TargetSchedule both = parseTargetCsv(
+      "t,x,y,z,qx,qy,qz,qw,q1,q2,q3,q4,q5,q6,q7\n0,0.4,0,0.4,1,0,0,0,0,-0.785,0,-2.356,0,1.571,0."
+      "785\n",
+      "b.csv", fr3());
+  EXPECT_NEAR(both.samples()[0].pose.translation.x(), 0.4, 1e-15);  // given, not FK
+  EXPECT_TRUE(both.samples()[0].has_joint);
+}
+
+TEST(TargetCsv, ErrorsNameTheFileLineAndColumn) {
+  EXPECT_EQ(errorOf("t,x,y,z,qx,qy,qz,qw\n0,0.3,abc,0.5,1,0,0,0\n"),
+            "targets.csv:2: column 3 (y): 'abc' is not a number");
+  EXPECT_EQ(errorOf("t,x,y,z,qx,qy,qz,qw\n0,0.3,0,0.5,1,0,0,0\n1,inf,0,0.5,1,0,0,0\n"),
+            "targets.csv:3: column 2 (x): 'inf' is not finite (NaN or Inf)");
+  EXPECT_NE(errorOf("t,x,y,z,qx,qy,qz,qw\n0,0.3,0,0.5,1,0,0\n")
+                .find("targets.csv:2: 7 values, the header has 8 columns"),
+            std::string::npos);
+  EXPECT_NE(errorOf("t,x,y,z,qx,qy,qz,qw\n1,0.3,0,0.5,1,0,0,0\n0.5,0.3,0,0.5,1,0,0,0\n")
+                .find("targets.csv:3: column 1 (t): 0.5 s is before"),
+            std::string::npos);
+  EXPECT_NE(errorOf("t,x,y,z,qx,qy,qz,qw\n0,0.3,0,0.5,0.5,0,0,0\n").find("quaternion norm 0.5"),
+            std::string::npos);
+  EXPECT_NE(errorOf("t,q1,q2,q3,q4,q5,q6\n0,0,0,0,-1,0,1\n").find("the robot has 7 joints"),
+            std::string::npos);
+  EXPECT_NE(errorOf("t,px,y\n").find("column 2 is 'px'"), std::string::npos);
+  EXPECT_NE(errorOf("t,q1,q2,q3,q4,q5,q6,q7\n0,0,0,0,0,0,1.5,0\n")
+                .find("targets.csv:2: column 5 (q4): 0 is outside joint 4 (fr3_joint4)'s limits"),
+            std::string::npos);
+  EXPECT_NE(errorOf("").find("empty file"), std::string::npos);
+  EXPECT_NE(errorOf("t,x,y,z,qx,qy,qz,qw\n").find("no targets"), std::string::npos);
+  EXPECT_THROW(loadTargetCsv("/nonexistent/targets.csv", fr3()), TargetError);
+}
+
+TEST(TargetSchedule, SampleAndHoldWithRepetition) {
+  std::vector<ScheduledTarget> samples(3);
+  samples[0].t = 0.5;
+  samples[1].t = 1.0;
+  samples[2].t = 2.0;
+  const TargetSchedule once(samples);
+  std::size_t cursor = 0;
+  EXPECT_EQ(once.at(0.2, cursor), nullptr);  // before the first sample
+  EXPECT_EQ(once.at(0.5, cursor), &once.samples()[0]);
+  EXPECT_EQ(once.at(0.99, cursor), &once.samples()[0]);
+  EXPECT_EQ(once.at(1.0, cursor), &once.samples()[1]);
+  EXPECT_EQ(once.at(50.0, cursor), &once.samples()[2]);  // the last one is held
+  const TargetSchedule looped(samples, 3.0);
+  cursor = 0;
+  EXPECT_EQ(looped.at(2.5, cursor), &looped.samples()[2]);
+  EXPECT_EQ(looped.at(3.2, cursor), nullptr);  // 0.2 into the second round
+  EXPECT_EQ(looped.at(4.1, cursor), &looped.samples()[1]);
+  EXPECT_DOUBLE_EQ(looped.lastTime(), 0.0);
+  samples[2].t = 0.1;
+  EXPECT_THROW(TargetSchedule{samples}, TargetError);
+}
+
+TEST(DemoTargets, PatternsStartAtTheStartPoseAndStayClose) {
+  Data data(fr3());
+  const Transform start = framePose(fr3(), data, test::fr3Home(), fr3().end_effector);
+  for (const std::string& name : demoNames()) {
+    const TargetSchedule s = demoSchedule(name, start, 10.0);
+    ASSERT_FALSE(s.empty()) << name;
+    EXPECT_GT(s.repeatPeriod(), 0.0) << name;
+    EXPECT_LT((s.samples()[0].pose.translation - start.translation).norm(), 1e-12) << name;
+    double farthest = 0.0;
+    for (const ScheduledTarget& t : s.samples())
+      farthest = std::max(farthest, (t.pose.translation - start.translation).norm());
+    EXPECT_GT(farthest, 0.04) << name;  // it moves
+    EXPECT_LT(farthest, 0.11) << name;  // within the error clip of the presets
+  }
+  const TargetSchedule eight = demoSchedule("figure-eight", start, 10.0);
+  EXPECT_EQ(eight.samples().size(), 80u);  // 8 s at 10 Hz
+  EXPECT_NEAR(eight.samples()[1].t, 0.1, 1e-15);
+  const TargetSchedule step = demoSchedule("step", start, 10.0);
+  EXPECT_NEAR(so3Log(step.samples()[1].pose.rotation * start.rotation.transpose()).norm(), 0.2,
+              1e-12);
+  EXPECT_THROW(demoSchedule("spiral", start, 10.0), TargetError);
+  EXPECT_THROW(demoSchedule("circle", start, 0.0), TargetError);
+}
+
+struct StreamFixture {
+  Model model = test::loadFr3();
+  test::FakeBackend backend{7};
+  test::FakeLaw law{7};
+  LoopConfig config;
+  ControlLoop loop{model, backend, law, config};
+  std::vector<std::pair<std::string, std::string>> parameters;
+  TargetStream stream{-1, "stdin", loop, [this](const std::string& k, const std::string& v) {
+                        if (k == "task.k_pos_x" && v == "-1") return std::string("out of range");
+                        parameters.emplace_back(k, v);
+                        return std::string();
+                      }};
+};
+
+TEST(TargetStream, ValidLinesPublishAndInvalidOnesNameTheLine) {
+  StreamFixture f;
+  EXPECT_EQ(f.stream.handleLine(R"({"pose": [0.3, 0, 0.5, 1, 0, 0, 0]})", 1), "");
+  EXPECT_EQ(
+      f.stream.handleLine(R"({"q": [0, -0.7, 0, -2.3, 0, 1.6, 0.8], "qd": [0,0,0,0,0,0,0]})", 2),
+      "");
+  EXPECT_EQ(f.stream.handleLine(R"({"wrench": [0, 0, 1, 0, 0, 0], "stiffness": [1,1,1,1,1,1]})", 3),
+            "");
+  EXPECT_EQ(f.stream.handleLine(R"({"parameters": {"task.k_pos_x": 800}})", 4), "");
+  ASSERT_EQ(f.parameters.size(), 1u);
+  EXPECT_EQ(f.parameters[0].second, "800");
+  const auto fails = [&](const std::string& line, const std::string& part) {
+    const std::string error = f.stream.handleLine(line, 7);
+    EXPECT_EQ(error.rfind("stdin:7: ", 0), 0u) << error;
+    EXPECT_NE(error.find(part), std::string::npos) << error;
+  };
+  fails(R"({"pose": [0.3, NaN, 0.5, 1, 0, 0, 0]})", "not valid JSON");
+  fails(R"({"pose": [0.3, 0.5, 1, 0, 0, 0]})", "\"pose\" must be an array of 7 numbers");
+  fails(R"({"pose": [0.3, "a", 0.5, 1, 0, 0, 0]})", "\"pose\"[1] is not a number");
+  fails(R"({"pose": [0.3, 0, 0.5, 2, 0, 0, 0]})", "quaternion norm");
+  fails(R"({"q": [0, 0, 0, 0, 0, 0, 0]})", "outside joint 4");
+  fails(R"({"qd": [0, 0, 0, 0, 0, 0, 0]})", "needs \"q\"");
+  fails(R"({"speed": 3})", "unknown key \"speed\"");
+  fails(R"([1, 2])", "expected a JSON object");
+  fails(R"({"stiffness": [1, 1, 1, -1, 1, 1]})", ">= 0");
+  fails(R"({"parameters": {"task.k_pos_x": -1}})", "out of range");
+}
+
+}  // namespace
+}  // namespace crisp::loop
