@@ -107,10 +107,10 @@ int excite(const ExciteOptions& options) {
   config.max_ticks = ticks;
   config.safety.safe_state = robot.safe_state == "zero_torque" ? loop::SafeState::kZeroTorque
                                                                : loop::SafeState::kJointDamping;
-  config.safety.safe_damping = static_cast<int>(robot.safe_damping.size()) == n
-                                   ? VectorX(Eigen::Map<const Eigen::VectorXd>(
-                                         robot.safe_damping.data(), n))
-                                   : VectorX::Constant(n, 1.0);
+  config.safety.safe_damping =
+      static_cast<int>(robot.safe_damping.size()) == n
+          ? VectorX(Eigen::Map<const Eigen::VectorXd>(robot.safe_damping.data(), n))
+          : VectorX::Constant(n, 1.0);
   config.stop_after_fault_s = 0.0;
   config.log_capacity = 1u << 14;
   config.wait_for_log_space = true;
@@ -133,28 +133,30 @@ int excite(const ExciteOptions& options) {
   }
   nlohmann::json faults = nlohmann::json::array();
   for (int i = 0; i < stats.fault_count; ++i) {
-    faults.push_back(
-        {{"reason", loop::faultReasonName(stats.faults[i].reason)},
-         {"t", stats.faults[i].t},
-         {"detail", loop::describeFault(stats.faults[i], model, config.safety.joint_limit_margin)}});
+    faults.push_back({{"reason", loop::faultReasonName(stats.faults[i].reason)},
+                      {"t", stats.faults[i].t},
+                      {"detail", loop::describeFault(stats.faults[i], model,
+                                                     config.safety.joint_limit_margin)}});
   }
-  const nlohmann::json result = {{"robot", robot.name},
-                                 {"preset", options.config.empty() ? options.preset : options.config},
-                                 {"duration_s", static_cast<double>(stats.ticks) / kRate},
-                                 {"period_s", trajectory.period()},
-                                 {"seed", options.seed},
-                                 {"plant_friction", plant_options.friction},
-                                 {"log", options.log},
-                                 {"rows", rows},
-                                 {"ring_drops", stats.ring_drops},
-                                 {"joints", joints},
-                                 {"faults", faults}};
+  const nlohmann::json result = {
+      {"robot", robot.name},
+      {"preset", options.config.empty() ? options.preset : options.config},
+      {"duration_s", static_cast<double>(stats.ticks) / kRate},
+      {"period_s", trajectory.period()},
+      {"seed", options.seed},
+      {"plant_friction", plant_options.friction},
+      {"log", options.log},
+      {"rows", rows},
+      {"ring_drops", stats.ring_drops},
+      {"joints", joints},
+      {"faults", faults}};
   if (options.json) {
     printJson(result);
   } else {
-    fmt::print("crisp excite: {} for {:.3f} s (Fourier series, period {:g} s, seed {}), preset {}\n",
-               robot.name, result["duration_s"].get<double>(), trajectory.period(), options.seed,
-               result["preset"].get<std::string>());
+    fmt::print(
+        "crisp excite: {} for {:.3f} s (Fourier series, period {:g} s, seed {}), preset {}\n",
+        robot.name, result["duration_s"].get<double>(), trajectory.period(), options.seed,
+        result["preset"].get<std::string>());
     fmt::print("  joint  planned |qd| max (rad/s)  |qdd| max (rad/s^2)  excursion (rad)\n");
     for (int j = 0; j < n; ++j) {
       fmt::print("  {:>5}  {:>20.3f}  {:>19.3f}  {:>15.3f}\n", j + 1, trajectory.peakVelocity()[j],

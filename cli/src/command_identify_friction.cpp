@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -28,7 +29,7 @@ using identify::JointFriction;
 // Progress on stderr, only for a terminal and a log long enough to wait for.
 class TerminalProgress {
  public:
-  TerminalProgress(bool enabled) : enabled_(enabled) {}
+  explicit TerminalProgress(bool enabled) : enabled_(enabled) {}
   ~TerminalProgress() { finish(); }
 
   identify::ProgressCallback callback() {
@@ -60,13 +61,14 @@ constexpr std::uintmax_t kProgressBytes = 8u << 20;  // about 40,000 rows of 7 j
 std::vector<int> parseJoints(const std::string& text, int dof) {
   std::vector<int> joints;
   if (text.empty()) return joints;
-  for (const double value : parseVector(text, std::count(text.begin(), text.end(), ',') + 1,
-                                        "--joints")) {
+  for (const double value :
+       parseVector(text, std::count(text.begin(), text.end(), ',') + 1, "--joints")) {
     const int joint = static_cast<int>(value);
     if (joint != value || joint < 1 || joint > dof) {
-      throw UsageError(fmt::format("--joints: '{}' is not a joint number (the robot has joints "
-                                   "1..{})",
-                                   value, dof));
+      throw UsageError(
+          fmt::format("--joints: '{}' is not a joint number (the robot has joints "
+                      "1..{})",
+                      value, dof));
     }
     if (std::find(joints.begin(), joints.end(), joint - 1) != joints.end())
       throw UsageError(fmt::format("--joints: joint {} is given twice", joint));
@@ -102,14 +104,14 @@ nlohmann::json optionalNumber(const std::optional<JointFriction>& f, double Join
 }  // namespace
 
 void addIdentifyFrictionCommand(CLI::App& app, int& exit_code) {
-  auto* command = app.add_subcommand(
-      "identify-friction", "Fit the joint friction model to a logged trajectory (Ceres)");
+  auto* command = app.add_subcommand("identify-friction",
+                                     "Fit the joint friction model to a logged trajectory (Ceres)");
   struct Options {
     RobotSelection robot;
     std::string log, joints, model = "sigmoid", out, evaluate, plot, loss = "none";
     std::string nuisance = "gravity";
     double train_fraction = 0.7, window = 0.1, loss_scale = 0.1, min_velocity = 0.1;
-    int max_iterations = 100;
+    int max_iterations = 100, torque_lag = 0;
     bool json = false;
   };
   auto options = std::make_shared<Options>();
@@ -133,6 +135,11 @@ void addIdentifyFrictionCommand(CLI::App& app, int& exit_code) {
                    "Term fitted with friction but not part of it: gravity (a scale of the "
                    "model's gravity torque) or none (default gravity)")
       ->check(CLI::IsMember({"gravity", "none"}));
+  command
+      ->add_option("--torque-lag", options->torque_lag,
+                   "Samples by which the torque column lags the state (default 0; 1 for logs "
+                   "of crisp run and crisp excite)")
+      ->check(CLI::Range(-100, 100));
   command->add_option("--loss", options->loss, "Robust loss of the fit (default none)")
       ->check(CLI::IsMember({"none", "huber", "cauchy", "soft_l1"}));
   command->add_option("--loss-scale", options->loss_scale, "Scale of the robust loss, Nm (0.1)")
@@ -187,9 +194,12 @@ void addIdentifyFrictionCommand(CLI::App& app, int& exit_code) {
       const identify::JointLog log = identify::readJointLog(options->log, read_options);
       rows = log.rows;
       repeats = log.repeats_dropped;
-      const bool with_gravity = identification.fit.gravity_nuisance && preset_file.empty();
-      residuals = identify::inverseDynamicsResiduals(model, log, options->window, with_gravity,
-                                                     identification.progress);
+      identify::ResidualOptions residual_options;
+      residual_options.window = options->window;
+      residual_options.with_gravity = identification.fit.gravity_nuisance && preset_file.empty();
+      residual_options.torque_lag = options->torque_lag;
+      residual_options.progress = identification.progress;
+      residuals = identify::inverseDynamicsResiduals(model, log, residual_options);
     }
     if (residuals.samples() < read_options.minimum_samples) {
       throw std::runtime_error(fmt::format(
@@ -248,10 +258,10 @@ void addIdentifyFrictionCommand(CLI::App& app, int& exit_code) {
     }
     if (!options->plot.empty()) {
       identify::PlotOptions plot;
-      plot.title = fmt::format("{}: residual torque against velocity ({}, {})",
-                               fs::path(options->log).filename().string(), robot.name,
-                               preset_file.empty() ? "model " + options->model
-                                                   : "preset " + preset_file);
+      plot.title =
+          fmt::format("{}: residual torque against velocity ({}, {})",
+                      fs::path(options->log).filename().string(), robot.name,
+                      preset_file.empty() ? "model " + options->model : "preset " + preset_file);
       for (const Joint& joint : model.joints) plot.joint_names.push_back(joint.name);
       std::ofstream file(options->plot);
       file << identify::residualPlotSvg(residuals, report, plot);
@@ -262,27 +272,26 @@ void addIdentifyFrictionCommand(CLI::App& app, int& exit_code) {
       nlohmann::json joints = nlohmann::json::array();
       for (const identify::JointReport& joint : report.joints) {
         const auto& p = joint.parameters;
-        nlohmann::json entry = {
-            {"joint", joint.joint + 1},
-            {"name", model.joints[joint.joint].name},
-            {"verdict", identify::verdictName(joint.verdict)},
-            {"phi1", optionalNumber(p, &JointFriction::phi1)},
-            {"phi2", optionalNumber(p, &JointFriction::phi2)},
-            {"phi3", optionalNumber(p, &JointFriction::phi3)},
-            {"viscous", optionalNumber(p, &JointFriction::viscous)},
-            {"offset", optionalNumber(p, &JointFriction::offset)},
-            {"rms_before_train", joint.train.rms_before},
-            {"rms_after_train", joint.train.rms_after},
-            {"rms_before_test", joint.test.rms_before},
-            {"rms_after_test", joint.test.rms_after},
-            {"r2_train", joint.train.r2},
-            {"r2_test", joint.test.r2},
-            {"mean_before_train", joint.train.mean_before},
-            {"mean_before_test", joint.test.mean_before},
-            {"velocity_min", joint.excitation.velocity_min},
-            {"velocity_max", joint.excitation.velocity_max},
-            {"reversals", joint.excitation.reversals},
-            {"excited", joint.excitation.excited}};
+        nlohmann::json entry = {{"joint", joint.joint + 1},
+                                {"name", model.joints[joint.joint].name},
+                                {"verdict", identify::verdictName(joint.verdict)},
+                                {"phi1", optionalNumber(p, &JointFriction::phi1)},
+                                {"phi2", optionalNumber(p, &JointFriction::phi2)},
+                                {"phi3", optionalNumber(p, &JointFriction::phi3)},
+                                {"viscous", optionalNumber(p, &JointFriction::viscous)},
+                                {"offset", optionalNumber(p, &JointFriction::offset)},
+                                {"rms_before_train", joint.train.rms_before},
+                                {"rms_after_train", joint.train.rms_after},
+                                {"rms_before_test", joint.test.rms_before},
+                                {"rms_after_test", joint.test.rms_after},
+                                {"r2_train", joint.train.r2},
+                                {"r2_test", joint.test.r2},
+                                {"mean_before_train", joint.train.mean_before},
+                                {"mean_before_test", joint.test.mean_before},
+                                {"velocity_min", joint.excitation.velocity_min},
+                                {"velocity_max", joint.excitation.velocity_max},
+                                {"reversals", joint.excitation.reversals},
+                                {"excited", joint.excitation.excited}};
         if (!joint.reason.empty()) entry["reason"] = joint.reason;
         if (!joint.note.empty()) entry["note"] = joint.note;
         if (joint.fit) {
@@ -305,6 +314,7 @@ void addIdentifyFrictionCommand(CLI::App& app, int& exit_code) {
                                {"test_samples", report.test_samples},
                                {"train_fraction", options->train_fraction},
                                {"window", options->window},
+                               {"torque_lag", options->torque_lag},
                                {"joints", joints}};
       if (preset_file.empty()) {
         result["model"] = options->model;
@@ -322,14 +332,13 @@ void addIdentifyFrictionCommand(CLI::App& app, int& exit_code) {
                  options->log, rows, repeats, residuals.edge_dropped, options->window);
       fmt::print("{} samples: {} train (first {:g} %), {} held out; {}\n", residuals.samples(),
                  report.train_samples, 100 * options->train_fraction, report.test_samples,
-                 preset_file.empty()
-                     ? "model " + options->model + ", loss " + options->loss
-                     : "friction of " + preset_file);
-      fmt::print("\n{:>5}  {:<11} {:>9} {:>9} {:>10}{}  {:>17}  {:>17}  {:>6}\n", "joint",
-                 "verdict", "phi1", "phi2", "phi3",
-                 viscous && preset_file.empty() ? fmt::format(" {:>9} {:>9}", "viscous", "offset")
-                                                : "",
-                 "rms train (Nm)", "rms held out (Nm)", "R2 out");
+                 preset_file.empty() ? "model " + options->model + ", loss " + options->loss
+                                     : "friction of " + preset_file);
+      fmt::print(
+          "\n{:>5}  {:<11} {:>9} {:>9} {:>10}{}  {:>17}  {:>17}  {:>6}\n", "joint", "verdict",
+          "phi1", "phi2", "phi3",
+          viscous && preset_file.empty() ? fmt::format(" {:>9} {:>9}", "viscous", "offset") : "",
+          "rms train (Nm)", "rms held out (Nm)", "R2 out");
       for (const identify::JointReport& joint : report.joints) {
         std::string parameters;
         if (joint.parameters) {

@@ -1,7 +1,7 @@
 #include "crisp/identify/excitation.hpp"
 
-#include <algorithm>
 #include <fmt/core.h>
+#include <algorithm>
 
 namespace crisp::identify {
 
@@ -29,13 +29,13 @@ ExcitationCheck checkExcitation(const double* qd, std::size_t count,
   check.share_positive = static_cast<double>(positive) / count;
   check.share_negative = static_cast<double>(negative) / count;
   if (check.velocity_max <= v || check.velocity_min >= -v) {
-    check.reason = fmt::format(
-        "velocity range [{:.3f}, {:.3f}] rad/s does not reach beyond -{} and +{} rad/s", 
-        check.velocity_min, check.velocity_max, v, v);
+    check.reason =
+        fmt::format("velocity range [{:.3f}, {:.3f}] rad/s does not reach beyond -{} and +{} rad/s",
+                    check.velocity_min, check.velocity_max, v, v);
   } else if (check.reversals < criteria.reversals) {
-    check.reason = fmt::format("{} direction change{} beyond +-{} rad/s, at least {} needed",
-                               check.reversals, check.reversals == 1 ? "" : "s", v,
-                               criteria.reversals);
+    check.reason =
+        fmt::format("{} direction change{} beyond +-{} rad/s, at least {} needed", check.reversals,
+                    check.reversals == 1 ? "" : "s", v, criteria.reversals);
   } else if (std::min(check.share_positive, check.share_negative) < criteria.share) {
     check.reason = fmt::format(
         "only {:.1f} % of samples beyond +{} rad/s and {:.1f} % beyond -{} rad/s, at least "

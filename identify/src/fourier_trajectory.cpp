@@ -47,10 +47,11 @@ FourierTrajectory::FourierTrajectory(const Model& model, const Eigen::VectorXd& 
   for (int j = 0; j < n; ++j) {
     const JointLimits& l = model.joints[j].limits;
     const double velocity = options.velocity_fraction * (l.velocity > 0.0 ? l.velocity : 2.0);
-    double scale = std::min(velocity / peak_velocity_[j],
-                            options.acceleration / peak_acceleration_[j]);
+    double scale =
+        std::min(velocity / peak_velocity_[j], options.acceleration / peak_acceleration_[j]);
     if (!l.continuous) {
-      const double room = std::min(centre[j] - l.lower, l.upper - centre[j]) - options.position_margin;
+      const double room =
+          std::min(centre[j] - l.lower, l.upper - centre[j]) - options.position_margin;
       if (room <= 0.0) {
         throw std::invalid_argument("FourierTrajectory: the centre of joint " +
                                     std::to_string(j + 1) + " is not inside its limits");

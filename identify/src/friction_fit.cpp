@@ -107,7 +107,11 @@ std::array<double, 6> gridStart(const double* qd, const double* r, const double*
       const double cost = (target - basis * linear).squaredNorm();
       if (cost < best_cost) {
         best_cost = cost;
-        best = {linear[0], phi2,      phi3, viscous ? linear[1] : 0.0, viscous ? linear[2] : 0.0,
+        best = {linear[0],
+                phi2,
+                phi3,
+                viscous ? linear[1] : 0.0,
+                viscous ? linear[2] : 0.0,
                 g != nullptr ? linear[columns - 1] : 0.0};
       }
     }
@@ -121,11 +125,11 @@ void addResiduals(ceres::Problem& problem, double* p, double* gravity_scale, con
   constexpr int kParameters = parameterCount(kModel);
   for (std::size_t begin = 0; begin < count; begin += kChunk) {
     const std::size_t size = std::min(kChunk, count - begin);
-    auto* cost = new ceres::AutoDiffCostFunction<ChunkResidual<kModel>, ceres::DYNAMIC,
-                                                 kParameters, 1>(
-        new ChunkResidual<kModel>{qd + begin, r + begin, g != nullptr ? g + begin : nullptr, size,
-                                  options.loss, options.loss_scale},
-        static_cast<int>(size));
+    auto* cost =
+        new ceres::AutoDiffCostFunction<ChunkResidual<kModel>, ceres::DYNAMIC, kParameters, 1>(
+            new ChunkResidual<kModel>{qd + begin, r + begin, g != nullptr ? g + begin : nullptr,
+                                      size, options.loss, options.loss_scale},
+            static_cast<int>(size));
     problem.AddResidualBlock(cost, nullptr, p, gravity_scale);
   }
 }
@@ -161,8 +165,7 @@ std::string modelName(FrictionModel model) {
 FrictionModel parseModelName(const std::string& name) {
   if (name == "sigmoid") return FrictionModel::kSigmoid;
   if (name == "sigmoid+viscous") return FrictionModel::kSigmoidViscous;
-  throw std::invalid_argument("unknown friction model '" + name +
-                              "' (sigmoid or sigmoid+viscous)");
+  throw std::invalid_argument("unknown friction model '" + name + "' (sigmoid or sigmoid+viscous)");
 }
 
 FitResult fitJointFriction(const double* qd, const double* residual, const double* gravity,
@@ -184,11 +187,11 @@ FitResult fitJointFriction(const double* qd, const double* residual, const doubl
   ceres::Problem::Options problem_options;
   ceres::Problem problem(problem_options);
   if (options.model == FrictionModel::kSigmoid) {
-    addResiduals<FrictionModel::kSigmoid>(problem, p.data(), &gravity_scale, qd, residual, g,
-                                          count, options);
+    addResiduals<FrictionModel::kSigmoid>(problem, p.data(), &gravity_scale, qd, residual, g, count,
+                                          options);
   } else {
-    addResiduals<FrictionModel::kSigmoidViscous>(problem, p.data(), &gravity_scale, qd, residual,
-                                                 g, count, options);
+    addResiduals<FrictionModel::kSigmoidViscous>(problem, p.data(), &gravity_scale, qd, residual, g,
+                                                 count, options);
   }
   if (g == nullptr) problem.SetParameterBlockConstant(&gravity_scale);
   problem.SetParameterLowerBound(p.data(), 0, 1e-9);  // phi1 > 0

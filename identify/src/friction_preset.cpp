@@ -2,10 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <array>
-#include <cmath>
 #include <fmt/core.h>
 #include <fmt/format.h>
+#include <array>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -56,8 +56,8 @@ YAML::Node loadYaml(const std::string& text, const std::string& source) {
 std::vector<double> readVector(const YAML::Node& node, const std::string& source,
                                const std::string& key, int dof) {
   if (!node.IsSequence()) {
-    throw FrictionPresetError(fmt::format("{}: friction.{} must be a list of {} numbers",
-                                          where(source, node), key, dof));
+    throw FrictionPresetError(
+        fmt::format("{}: friction.{} must be a list of {} numbers", where(source, node), key, dof));
   }
   if (static_cast<int>(node.size()) != dof) {
     throw FrictionPresetError(fmt::format("{}: friction.{} has {} values; the robot has {} joints",
@@ -107,8 +107,8 @@ std::vector<JointFriction> fromCandidate(const Candidate& candidate, const std::
       values[k].assign(dof, 0.0);
       continue;
     }
-    values[k] = readVector(nested ? friction[key] : candidate.map["friction." + key], source, key,
-                           dof);
+    values[k] =
+        readVector(nested ? friction[key] : candidate.map["friction." + key], source, key, dof);
   }
   std::vector<JointFriction> joints(dof);
   for (int j = 0; j < dof; ++j)
@@ -142,16 +142,17 @@ std::vector<JointFriction> parseFrictionPreset(const std::string& yaml_text,
   collect(root, "", candidates);
   if (candidates.empty()) {
     throw FrictionPresetError(
-        source + ": no friction parameters (friction.fp1, friction.fp2, friction.fp3, nested "
-                 "under `friction:` or dotted)");
+        source +
+        ": no friction parameters (friction.fp1, friction.fp2, friction.fp3, nested "
+        "under `friction:` or dotted)");
   }
   std::vector<JointFriction> first = fromCandidate(candidates[0], source, dof);
   for (std::size_t c = 1; c < candidates.size(); ++c) {
     if (!same(first, fromCandidate(candidates[c], source, dof))) {
-      throw FrictionPresetError(fmt::format(
-          "{}: different friction parameters under '{}' and '{}'; give a file with one "
-          "controller's",
-          source, candidates[0].path, candidates[c].path));
+      throw FrictionPresetError(
+          fmt::format("{}: different friction parameters under '{}' and '{}'; give a file with one "
+                      "controller's",
+                      source, candidates[0].path, candidates[c].path));
     }
   }
   return first;

@@ -1,7 +1,7 @@
 #include "crisp/identify/identification.hpp"
 
-#include <cmath>
 #include <fmt/core.h>
+#include <cmath>
 #include <stdexcept>
 
 namespace crisp::identify {

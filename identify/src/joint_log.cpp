@@ -182,7 +182,8 @@ JointLog readJointLog(const std::string& path, const LogReadOptions& options) {
       // One reservation from the first row's length: no regrowth for long logs.
       const auto expected_rows = static_cast<std::size_t>(total_bytes / (line.size() + 1) * 1.05);
       log.t.reserve(expected_rows);
-      for (auto* v : {&log.q_values, &log.qd_values, &log.tau_values}) v->reserve(expected_rows * n);
+      for (auto* v : {&log.q_values, &log.qd_values, &log.tau_values})
+        v->reserve(expected_rows * n);
     }
     ++log.rows;
     const char* p = text.data();
@@ -211,8 +212,8 @@ JointLog readJointLog(const std::string& path, const LogReadOptions& options) {
                                      line_number, name, column + 1, field));
         }
         if (!std::isfinite(value)) {
-          throw LogError(fmt::format("{}:{}: column '{}' (field {}) is {}", path, line_number,
-                                     name, column + 1, std::isnan(value) ? "NaN" : "infinite"));
+          throw LogError(fmt::format("{}:{}: column '{}' (field {}) is {}", path, line_number, name,
+                                     column + 1, std::isnan(value) ? "NaN" : "infinite"));
         }
         row[slot] = value;
       }

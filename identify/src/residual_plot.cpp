@@ -1,8 +1,8 @@
 #include "crisp/identify/residual_plot.hpp"
 
+#include <fmt/core.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/core.h>
 
 namespace crisp::identify {
 namespace {
@@ -15,11 +15,16 @@ constexpr double kHeader = 40;
 std::string escape(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
   }
   return out;
 }
@@ -42,7 +47,9 @@ double quantile(std::vector<double> values, double p) {
 
 struct Axis {
   double lo, hi, pixel_lo, pixel_hi;
-  double operator()(double v) const { return pixel_lo + (v - lo) / (hi - lo) * (pixel_hi - pixel_lo); }
+  double operator()(double v) const {
+    return pixel_lo + (v - lo) / (hi - lo) * (pixel_hi - pixel_lo);
+  }
 };
 
 void panel(std::string& svg, const Residuals& residuals, const JointReport& joint,
@@ -51,7 +58,8 @@ void panel(std::string& svg, const Residuals& residuals, const JointReport& join
   const double* qd = residuals.qd.col(j).data();
   const double* r = residuals.r.col(j).data();
   const std::size_t count = residuals.samples();
-  const std::size_t stride = std::max<std::size_t>(1, count / std::max<std::size_t>(1, options.max_points));
+  const std::size_t stride =
+      std::max<std::size_t>(1, count / std::max<std::size_t>(1, options.max_points));
   std::vector<double> vs, rs;
   for (std::size_t k = 0; k < count; k += stride) {
     vs.push_back(qd[k]);
@@ -82,11 +90,11 @@ void panel(std::string& svg, const Residuals& residuals, const JointReport& join
   const std::string name = j < static_cast<int>(options.joint_names.size())
                                ? options.joint_names[j]
                                : fmt::format("joint {}", j + 1);
+  svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" class=\"title\">joint {} ({}): {}</text>\n",
+                     x0 + kLeft, y0 + 14, j + 1, escape(name), verdictName(joint.verdict));
   svg += fmt::format(
-      "<text x=\"{:.1f}\" y=\"{:.1f}\" class=\"title\">joint {} ({}): {}</text>\n", x0 + kLeft,
-      y0 + 14, j + 1, escape(name), verdictName(joint.verdict));
-  svg += fmt::format(
-      "<text x=\"{:.1f}\" y=\"{:.1f}\" class=\"small\">held-out rms {:.3f} -&gt; {:.3f} Nm</text>\n",
+      "<text x=\"{:.1f}\" y=\"{:.1f}\" class=\"small\">held-out rms {:.3f} -&gt; {:.3f} "
+      "Nm</text>\n",
       x0 + kLeft, y0 + 27, joint.test.rms_before, joint.test.rms_after);
   svg += fmt::format(
       "<clipPath id=\"c{}\"><rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\"/>"
@@ -105,7 +113,8 @@ void panel(std::string& svg, const Residuals& residuals, const JointReport& join
       if (horizontal) {
         svg += fmt::format(
             "<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" class=\"grid\"/>"
-            "<text x=\"{0:.1f}\" y=\"{3:.1f}\" class=\"tick\" text-anchor=\"middle\">{4:g}</text>\n",
+            "<text x=\"{0:.1f}\" y=\"{3:.1f}\" class=\"tick\" "
+            "text-anchor=\"middle\">{4:g}</text>\n",
             p, y.pixel_lo, y.pixel_hi, y.pixel_lo + 13, value);
       } else {
         svg += fmt::format(
@@ -162,9 +171,10 @@ std::string residualPlotSvg(const Residuals& residuals, const IdentificationRepo
       "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
       width, height);
   svg += fmt::format("<text x=\"12\" y=\"18\" class=\"title\">{}</text>\n", escape(options.title));
-  svg += "<text x=\"12\" y=\"33\" class=\"small\"><tspan fill=\"#3a6fb0\">&#9679; training</tspan>"
-         "  <tspan fill=\"#e07b22\">&#9679; held out</tspan>  <tspan>&#8212; friction model</tspan>"
-         "</text>\n";
+  svg +=
+      "<text x=\"12\" y=\"33\" class=\"small\"><tspan fill=\"#3a6fb0\">&#9679; training</tspan>"
+      "  <tspan fill=\"#e07b22\">&#9679; held out</tspan>  <tspan>&#8212; friction model</tspan>"
+      "</text>\n";
   for (int p = 0; p < panels; ++p) {
     panel(svg, residuals, report.joints[p], report.train_samples, options,
           (p % columns) * kPanelWidth, kHeader + (p / columns) * kPanelHeight, p);

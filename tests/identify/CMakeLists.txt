@@ -15,7 +15,8 @@ target_compile_definitions(test_identify_synthetic PRIVATE
                            CRISP_SHARED_DATASETS="${CMAKE_SOURCE_DIR}/../shared/datasets")
 
 crisp_add_test(test_identify_cli test_identify_cli.cpp)
-target_link_libraries(test_identify_cli PRIVATE crisp::identify nlohmann_json::nlohmann_json)
+target_link_libraries(test_identify_cli PRIVATE crisp::identify crisp::presets
+                                               nlohmann_json::nlohmann_json)
 target_include_directories(test_identify_cli PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_compile_definitions(test_identify_cli PRIVATE CRISP_BINARY="$<TARGET_FILE:crisp>")
 add_dependencies(test_identify_cli crisp)

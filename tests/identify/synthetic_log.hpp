@@ -34,12 +34,12 @@ inline std::vector<identify::JointFriction> fr3Friction() {
 
 struct SyntheticLogOptions {
   std::string robot = "fr3";
-  double duration = 60.0;        // s
-  double period = 0.001;         // mean sampling period (s)
-  double jitter = 0.3;           // sampling period varies by +- this share
-  double noise_q = 1e-5;         // rad (std)
-  double noise_qd = 5e-4;        // rad/s
-  double noise_tau = 0.05;       // Nm
+  double duration = 60.0;   // s
+  double period = 0.001;    // mean sampling period (s)
+  double jitter = 0.3;      // sampling period varies by +- this share
+  double noise_q = 1e-5;    // rad (std)
+  double noise_qd = 5e-4;   // rad/s
+  double noise_tau = 0.05;  // Nm
   unsigned seed = 7;
   std::vector<identify::JointFriction> friction = fr3Friction();
   identify::FourierTrajectoryOptions trajectory;
@@ -47,13 +47,13 @@ struct SyntheticLogOptions {
 };
 
 struct SyntheticLog {
-  identify::JointLog log;        // what a logger recorded (noisy, irregular)
-  Eigen::MatrixXd tau_noise;     // dof x samples: logged minus applied torque
+  identify::JointLog log;     // what a logger recorded (noisy, irregular)
+  Eigen::MatrixXd tau_noise;  // dof x samples: logged minus applied torque
 };
 
 inline SyntheticLog simulateLog(const SyntheticLogOptions& options) {
-  const Model model = loadUrdfModel(robotFile(options.robot, ".urdf"), "base",
-                                    options.robot + "_hand_tcp");
+  const Model model =
+      loadUrdfModel(robotFile(options.robot, ".urdf"), "base", options.robot + "_hand_tcp");
   sim::MujocoReference plant(robotFile(options.robot, ".xml"), model);
   const int n = model.dof();
   identify::FourierTrajectoryOptions trajectory_options = options.trajectory;
@@ -62,7 +62,8 @@ inline SyntheticLog simulateLog(const SyntheticLogOptions& options) {
                                                trajectory_options);
   // Soft gains: the feedforward does the tracking, and stiff ones would make the coupled
   // system too fast for the integrator where the arm's inertia about an axis is small.
-  const Eigen::VectorXd kp = (Eigen::VectorXd(7) << 100, 100, 100, 100, 30, 30, 10).finished().head(n);
+  const Eigen::VectorXd kp =
+      (Eigen::VectorXd(7) << 100, 100, 100, 100, 30, 30, 10).finished().head(n);
   const Eigen::VectorXd kd = (Eigen::VectorXd(7) << 10, 10, 10, 10, 2, 2, 0.5).finished().head(n);
   const Eigen::VectorXd centre = identify::limitCentre(model);
   std::vector<bool> still(n, false);
@@ -79,8 +80,8 @@ inline SyntheticLog simulateLog(const SyntheticLogOptions& options) {
         qd_d[j] = qdd_d[j] = 0.0;
       }
     }
-    return Eigen::VectorXd(plant.inverseDynamics(q_d, qd_d, qdd_d) +
-                           kp.cwiseProduct(q_d - q) + kd.cwiseProduct(qd_d - qd));
+    return Eigen::VectorXd(plant.inverseDynamics(q_d, qd_d, qdd_d) + kp.cwiseProduct(q_d - q) +
+                           kd.cwiseProduct(qd_d - qd));
   };
   auto acceleration = [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
     Eigen::VectorXd tau = command(t, q, qd);
@@ -157,8 +158,7 @@ inline void writeLogCsv(const std::string& path, const identify::JointLog& log,
   };
   for (std::size_t i = 0; i < log.samples(); ++i) {
     row(log.t[i], i);
-    if (i + 1 < log.samples() && unit(rng) < repeat_share)
-      row(0.5 * (log.t[i] + log.t[i + 1]), i);
+    if (i + 1 < log.samples() && unit(rng) < repeat_share) row(0.5 * (log.t[i] + log.t[i + 1]), i);
   }
 }
 
@@ -166,7 +166,8 @@ inline void writeLogCsv(const std::string& path, const identify::JointLog& log,
 class TempDir {
  public:
   TempDir() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "crisp-identify-XXXXXX").string();
+    std::string pattern =
+        (std::filesystem::temp_directory_path() / "crisp-identify-XXXXXX").string();
     path_ = mkdtemp(pattern.data());
   }
   ~TempDir() {

@@ -105,7 +105,7 @@ TEST(Differentiator, GivesNoEstimateWhereTheWindowIsCutOrOneSided) {
   for (int i = 1; i <= 1000; ++i) t.push_back(1.2 + 1e-3 * i);  // a 200 ms gap at 1.0 s
   const LocalQuadraticDifferentiator d(t, 0.05);
   EXPECT_FALSE(d.valid(0));
-  EXPECT_FALSE(d.valid(23));   // t = 23 ms: the window would start before the log
+  EXPECT_FALSE(d.valid(23));  // t = 23 ms: the window would start before the log
   EXPECT_TRUE(d.valid(26));
   EXPECT_TRUE(d.valid(500));
   EXPECT_FALSE(d.valid(1000));  // the last sample before the gap: nothing after it

@@ -87,9 +87,8 @@ TEST(FrictionFit, GravityNuisanceKeepsAModelErrorOutOfTheFriction) {
   EXPECT_GT(std::abs(without.parameters.phi1 - truth.phi1), 0.05 * truth.phi1);
   // A vertical first axis has no gravity torque: no nuisance term then.
   const std::vector<double> zero(s.qd.size(), 0.0);
-  EXPECT_FALSE(
-      identify::fitJointFriction(s.qd.data(), s.r.data(), zero.data(), s.qd.size(), {})
-          .gravity_fitted);
+  EXPECT_FALSE(identify::fitJointFriction(s.qd.data(), s.r.data(), zero.data(), s.qd.size(), {})
+                   .gravity_fitted);
 }
 
 TEST(FrictionFit, RobustLossesResistGlitches) {
@@ -144,8 +143,8 @@ TEST(FrictionModel, MatchesThePaperFormulaAndStaysFiniteFarOut) {
   const JointFriction f = test::fr3Friction()[1];
   auto sigma = [](double u) { return 1.0 / (1.0 + std::exp(-u)); };
   for (double qd : {-2.0, -0.3, 0.0, 0.01, 0.5, 2.5}) {
-    EXPECT_NEAR(f.torque(qd),
-                f.phi1 * (sigma(f.phi2 * (qd + f.phi3)) - sigma(f.phi2 * f.phi3)), 1e-14);
+    EXPECT_NEAR(f.torque(qd), f.phi1 * (sigma(f.phi2 * (qd + f.phi3)) - sigma(f.phi2 * f.phi3)),
+                1e-14);
   }
   EXPECT_DOUBLE_EQ(f.torque(0.0), 0.0);
   const JointFriction sharp{1.0, 1e4, 0.0, 0.0, 0.0};

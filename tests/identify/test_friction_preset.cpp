@@ -66,9 +66,9 @@ TEST(FrictionPreset, ErrorsNameTheFileLineAndKey) {
   EXPECT_NE(message("friction:\n  fp1: [1, 2, 3]\n  fp2: [1, -1, 1]\n  fp3: [0, 0, 0]\n")
                 .find("preset.yaml:3: friction.fp2[1] = -1 must be >= 0"),
             std::string::npos);
-  EXPECT_NE(message("friction:\n  fp1: [1, 2, 3]\n  fp2: [1, 1, 1]\n")
-                .find("friction.fp3 is missing"),
-            std::string::npos);
+  EXPECT_NE(
+      message("friction:\n  fp1: [1, 2, 3]\n  fp2: [1, 1, 1]\n").find("friction.fp3 is missing"),
+      std::string::npos);
   EXPECT_NE(message("friction:\n  fp1: [1, x, 3]\n  fp2: [1, 1, 1]\n  fp3: [0, 0, 0]\n")
                 .find("preset.yaml:2: friction.fp1[1] 'x' is not a number"),
             std::string::npos);

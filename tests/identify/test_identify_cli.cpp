@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "crisp/identify/friction_preset.hpp"
+#include "crisp/presets/presets.hpp"
 #include "synthetic_log.hpp"
 
 namespace crisp {
@@ -27,7 +28,8 @@ CommandResult crisp(const std::string& arguments, const test::TempDir& dir) {
   FILE* pipe = popen(command.c_str(), "r");
   std::string out;
   std::array<char, 4096> buffer;
-  while (std::size_t got = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), got);
+  while (std::size_t got = fread(buffer.data(), 1, buffer.size(), pipe))
+    out.append(buffer.data(), got);
   const int status = pclose(pipe);
   std::ifstream err_stream(err_file);
   std::stringstream err;
@@ -51,8 +53,9 @@ class IdentifyFrictionCli : public ::testing::Test {
   }
   // A copy of the simulated CSV's first `rows` lines (header included), each passed
   // through edit (line number from 1).
-  static std::string variant(const std::string& name, std::size_t rows,
-                             const std::function<std::string(std::size_t, const std::string&)>& edit) {
+  static std::string variant(
+      const std::string& name, std::size_t rows,
+      const std::function<std::string(std::size_t, const std::string&)>& edit) {
     std::ifstream in(dir_->file("fr3.csv"));
     const std::string path = dir_->file(name);
     std::ofstream out(path);
@@ -77,10 +80,9 @@ test::SyntheticLog* IdentifyFrictionCli::simulated_ = nullptr;
 
 TEST_F(IdentifyFrictionCli, FitsWritesAPresetThatLoadsBackAndPlots) {
   const std::string out = dir_->file("friction.yaml"), plot = dir_->file("friction.svg");
-  const CommandResult run = crisp(
-      "identify-friction " + dir_->file("fr3.csv") + " --robot fr3 --json --out " + out +
-          " --plot " + plot,
-      *dir_);
+  const CommandResult run = crisp("identify-friction " + dir_->file("fr3.csv") +
+                                      " --robot fr3 --json --out " + out + " --plot " + plot,
+                                  *dir_);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json result = nlohmann::json::parse(run.out);
   for (const char* key : {"robot", "samples", "joints", "rows", "repeats_dropped", "train_samples",
@@ -111,6 +113,14 @@ TEST_F(IdentifyFrictionCli, FitsWritesAPresetThatLoadsBackAndPlots) {
     EXPECT_EQ(loaded[j].phi1, reported[j].phi1);
     EXPECT_EQ(loaded[j].phi2, reported[j].phi2);
     EXPECT_EQ(loaded[j].phi3, reported[j].phi3);
+  }
+  // The presets loader (crisp run --config) takes it and sets friction.fp1..fp3.
+  const Model model = test::loadRobot(test::kRobots[0]);
+  const presets::LoadedPreset preset = presets::loadPresetFile(out, model);
+  for (int j = 0; j < 7; ++j) {
+    EXPECT_EQ(preset.parameters.friction.fp1[j], reported[j].phi1);
+    EXPECT_EQ(preset.parameters.friction.fp2[j], reported[j].phi2);
+    EXPECT_EQ(preset.parameters.friction.fp3[j], reported[j].phi3);
   }
   // Evaluating the fragment on the same log reproduces the fit's held-out residuals.
   const CommandResult evaluate =
@@ -151,12 +161,44 @@ TEST_F(IdentifyFrictionCli, SelectedJointsAndTheViscousModelReachThePreset) {
   text << file.rdbuf();
   EXPECT_NE(text.str().find("viscous: ["), std::string::npos) << text.str();
   EXPECT_NE(text.str().find("joints 1, 3, 4, 6, 7 not fitted"), std::string::npos) << text.str();
-  // Unfitted joints keep the robot description's values.
+  // Unfitted joints keep the robot description's values; the presets loader reads the
+  // viscous terms too.
   const auto loaded = identify::readFrictionPreset(out, 7);
+  const presets::LoadedPreset preset =
+      presets::loadPresetFile(out, test::loadRobot(test::kRobots[0]));
+  EXPECT_EQ(preset.parameters.friction.viscous[1], loaded[1].viscous);
+  EXPECT_EQ(preset.parameters.friction.offset[4], loaded[4].offset);
   const auto published = test::fr3Friction();
   EXPECT_EQ(loaded[0].phi1, published[0].phi1);
   EXPECT_EQ(loaded[6].phi3, published[6].phi3);
   EXPECT_NEAR(loaded[1].phi1, published[1].phi1, 0.05 * published[1].phi1);
+}
+
+TEST_F(IdentifyFrictionCli, ExciteThenIdentifyRecoversThePlantsFriction) {
+  // crisp excite drives the MuJoCo plant (its true friction: the robot description's, the
+  // FR3 values of reference/robots.md) with the joint impedance preset; the sim reports the
+  // torque it applied over the last tick, so the torque column lags the state by one.
+  const std::string log = dir_->file("excited.csv");
+  const CommandResult excite =
+      crisp("excite --robot fr3 --duration 30 --seed 3 --log " + log + " --json", *dir_);
+  ASSERT_EQ(excite.exit_code, 0) << excite.err;
+  const nlohmann::json summary = nlohmann::json::parse(excite.out);
+  EXPECT_EQ(summary["rows"], 30000);
+  EXPECT_TRUE(summary["faults"].empty());
+  EXPECT_TRUE(summary["plant_friction"].get<bool>());
+  const CommandResult fit =
+      crisp("identify-friction " + log + " --robot fr3 --torque-lag 1 --json", *dir_);
+  ASSERT_EQ(fit.exit_code, 0) << fit.err;
+  const nlohmann::json result = nlohmann::json::parse(fit.out);
+  const std::vector<identify::JointFriction> truth = test::fr3Friction();
+  for (const nlohmann::json& joint : result["joints"]) {
+    const int j = joint["joint"].get<int>() - 1;
+    ASSERT_EQ(joint["verdict"], "fitted") << j + 1;
+    EXPECT_NEAR(joint["phi1"].get<double>(), truth[j].phi1, 0.05 * truth[j].phi1) << j + 1;
+    EXPECT_NEAR(joint["phi3"].get<double>(), truth[j].phi3, 0.01) << j + 1;
+    EXPECT_LT(joint["rms_after_test"].get<double>(), 0.01) << j + 1;  // no noise in the plant
+  }
+  EXPECT_EQ(crisp("excite --robot fr3 --duration 1", *dir_).exit_code, 2);  // no --log
 }
 
 TEST_F(IdentifyFrictionCli, MissingAndMisnamedColumnsAreNamed) {
@@ -222,11 +264,11 @@ TEST_F(IdentifyFrictionCli, JointCountMustMatchTheRobot) {
 TEST_F(IdentifyFrictionCli, BadOptionsAreUsageErrors) {
   const std::string log = dir_->file("fr3.csv");
   EXPECT_EQ(crisp("identify-friction " + log + " --robot fr3 --joints 0,9", *dir_).exit_code, 2);
-  EXPECT_EQ(crisp("identify-friction " + log + " --robot fr3 --train-fraction 1.5", *dir_).exit_code,
-            2);
+  EXPECT_EQ(
+      crisp("identify-friction " + log + " --robot fr3 --train-fraction 1.5", *dir_).exit_code, 2);
   EXPECT_EQ(crisp("identify-friction " + log + " --robot fr3 --model coulomb", *dir_).exit_code, 2);
-  EXPECT_EQ(crisp("identify-friction " + dir_->file("absent.csv") + " --robot fr3", *dir_).exit_code,
-            2);
+  EXPECT_EQ(
+      crisp("identify-friction " + dir_->file("absent.csv") + " --robot fr3", *dir_).exit_code, 2);
   const CommandResult preset =
       crisp("identify-friction " + log + " --robot fr3 --evaluate no_such_preset", *dir_);
   EXPECT_EQ(preset.exit_code, 1);

@@ -23,14 +23,13 @@ std::string sharedLog() {
 TEST(PandaGaz2019, FitExplainsTheHeldOutTorqueAtLeastAsWellAsThePublishedValues) {
   const std::string path = sharedLog();
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent";
-  const Model model =
-      loadUrdfModel(test::robotFile("panda", ".urdf"), "base", "panda_hand_tcp");
+  const Model model = loadUrdfModel(test::robotFile("panda", ".urdf"), "base", "panda_hand_tcp");
   identify::LogReadOptions read;
   read.dof = 7;
   const identify::JointLog log = identify::readJointLog(path, read);
   EXPECT_EQ(log.rows, 20544u);
   EXPECT_EQ(log.repeats_dropped, 1131u);
-  const identify::Residuals residuals = identify::inverseDynamicsResiduals(model, log, 0.1);
+  const identify::Residuals residuals = identify::inverseDynamicsResiduals(model, log);
   const identify::IdentificationReport fitted =
       identify::identifyFriction(residuals, identify::IdentificationOptions{});
   identify::IdentificationOptions published;

@@ -14,9 +14,7 @@ namespace {
 
 using identify::Verdict;
 
-Model fr3() {
-  return loadUrdfModel(test::robotFile("fr3", ".urdf"), "base", "fr3_hand_tcp");
-}
+Model fr3() { return loadUrdfModel(test::robotFile("fr3", ".urdf"), "base", "fr3_hand_tcp"); }
 
 // RMS of the logged torque's noise over the held-out part: no model can go below it.
 double noiseFloor(const test::SyntheticLog& s, int joint, double split_time) {
@@ -46,7 +44,7 @@ test::SyntheticLog* SyntheticFr3::log_ = nullptr;
 
 TEST_F(SyntheticFr3, RecoversTheFrictionAndReachesTheNoiseFloor) {
   const Model model = fr3();
-  const identify::Residuals residuals = identify::inverseDynamicsResiduals(model, log_->log, 0.1);
+  const identify::Residuals residuals = identify::inverseDynamicsResiduals(model, log_->log);
   identify::IdentificationOptions options;
   const identify::IdentificationReport report = identify::identifyFriction(residuals, options);
   const double split_time = residuals.t[report.train_samples];
@@ -66,8 +64,8 @@ TEST_F(SyntheticFr3, RecoversTheFrictionAndReachesTheNoiseFloor) {
     // Friction was there to find: it is several times the noise.
     EXPECT_GT(joint.test.rms_before, 3.0 * floor);
     // What is left is the noise: R^2 near its ceiling 1 - floor^2 / variance.
-    const double variance =
-        joint.test.rms_before * joint.test.rms_before - joint.test.mean_before * joint.test.mean_before;
+    const double variance = joint.test.rms_before * joint.test.rms_before -
+                            joint.test.mean_before * joint.test.mean_before;
     EXPECT_GT(joint.test.r2, 0.98 * (1.0 - floor * floor / variance));
     // The plant's gravity is the model's: the nuisance term finds nothing.
     if (joint.fit->gravity_fitted) {
@@ -81,7 +79,7 @@ TEST_F(SyntheticFr3, EvaluatingTheTrueFrictionGivesTheNoiseFloorToo) {
   // The plant's own parameters, evaluated through the same residuals: a check of the
   // pipeline that involves no fit at all.
   const Model model = fr3();
-  const identify::Residuals residuals = identify::inverseDynamicsResiduals(model, log_->log, 0.1);
+  const identify::Residuals residuals = identify::inverseDynamicsResiduals(model, log_->log);
   identify::IdentificationOptions options;
   options.evaluate = test::fr3Friction();
   const identify::IdentificationReport report = identify::identifyFriction(residuals, options);
@@ -94,7 +92,7 @@ TEST_F(SyntheticFr3, EvaluatingTheTrueFrictionGivesTheNoiseFloorToo) {
 }
 
 TEST_F(SyntheticFr3, JointSelectionFitsOnlyTheJointsAsked) {
-  const identify::Residuals residuals = identify::inverseDynamicsResiduals(fr3(), log_->log, 0.1);
+  const identify::Residuals residuals = identify::inverseDynamicsResiduals(fr3(), log_->log);
   identify::IdentificationOptions options;
   options.joints = {4, 6};
   const identify::IdentificationReport report = identify::identifyFriction(residuals, options);
@@ -103,12 +101,30 @@ TEST_F(SyntheticFr3, JointSelectionFitsOnlyTheJointsAsked) {
   EXPECT_EQ(report.joints[1].joint, 6);
 }
 
+TEST_F(SyntheticFr3, TorqueLagPairsEachStateWithTheLaterTorqueSample) {
+  // The same log with its torque column one sample late, read with torque_lag 1, gives the
+  // same residuals (one sample fewer at the end).
+  identify::JointLog late = log_->log;
+  const int n = late.dof;
+  for (std::size_t i = late.samples() - 1; i > 0; --i)
+    for (int j = 0; j < n; ++j) late.tau_values[i * n + j] = late.tau_values[(i - 1) * n + j];
+  identify::ResidualOptions lagged;
+  lagged.torque_lag = 1;
+  const identify::Residuals a = identify::inverseDynamicsResiduals(fr3(), log_->log);
+  const identify::Residuals b = identify::inverseDynamicsResiduals(fr3(), late, lagged);
+  ASSERT_EQ(b.samples(), a.samples());  // the last sample has no window anyway
+  for (std::size_t i = 0; i < a.samples(); i += 97) {
+    ASSERT_EQ(a.t[i], b.t[i]);
+    for (int j = 0; j < n; ++j) EXPECT_EQ(a.r(i, j), b.r(i, j));
+  }
+}
+
 TEST(SyntheticLog, AJointThatDoesNotMoveGetsAVerdictNotParameters) {
   test::SyntheticLogOptions options;
   options.duration = 25.0;
   options.still_joints = {6};  // joint 7 held at its centre
   const test::SyntheticLog s = test::simulateLog(options);
-  const identify::Residuals residuals = identify::inverseDynamicsResiduals(fr3(), s.log, 0.1);
+  const identify::Residuals residuals = identify::inverseDynamicsResiduals(fr3(), s.log);
   const identify::IdentificationReport report =
       identify::identifyFriction(residuals, identify::IdentificationOptions{});
   const identify::JointReport& still = report.joints[6];
@@ -127,10 +143,11 @@ TEST(SyntheticLog, ViscousModelRecoversViscousFrictionAndASensorOffset) {
     options.friction[j].offset = j % 2 == 0 ? 0.3 : -0.2;
   }
   const test::SyntheticLog s = test::simulateLog(options);
-  const identify::Residuals residuals = identify::inverseDynamicsResiduals(fr3(), s.log, 0.1);
+  const identify::Residuals residuals = identify::inverseDynamicsResiduals(fr3(), s.log);
   identify::IdentificationOptions identification;
   identification.fit.model = identify::FrictionModel::kSigmoidViscous;
-  const identify::IdentificationReport report = identify::identifyFriction(residuals, identification);
+  const identify::IdentificationReport report =
+      identify::identifyFriction(residuals, identification);
   for (const identify::JointReport& joint : report.joints) {
     SCOPED_TRACE("joint " + std::to_string(joint.joint + 1));
     ASSERT_TRUE(joint.parameters.has_value()) << joint.reason;

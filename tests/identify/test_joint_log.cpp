@@ -69,9 +69,10 @@ class JointLogTest : public ::testing::Test {
 };
 
 TEST_F(JointLogTest, KeepsEveryValueInItsColumn) {
-  const identify::JointLog log = readJointLog(write(header(7, ",tau_cmd1,note"), 300, [](int, const std::string& line) {
-    return line + ",1.5,x";
-  }), options());
+  const identify::JointLog log =
+      readJointLog(write(header(7, ",tau_cmd1,note"), 300,
+                         [](int, const std::string& line) { return line + ",1.5,x"; }),
+                   options());
   ASSERT_EQ(log.samples(), 300u);
   EXPECT_EQ(log.rows, 300u);
   EXPECT_EQ(log.repeats_dropped, 0u);
@@ -191,26 +192,34 @@ TEST_F(JointLogTest, TextAndEmptyFieldsAndShortRowsAreNamed) {
     const std::size_t end = edited.find(',', field);
     return edited.replace(field, end == std::string::npos ? std::string::npos : end - field, value);
   };
-  std::string message = error(write(header(7), 300, [&](int i, const std::string& line) {
-    return i == 5 ? replaceField(line, 0, "0.005s") : line;
-  }), options());
+  std::string message = error(write(header(7), 300,
+                                    [&](int i, const std::string& line) {
+                                      return i == 5 ? replaceField(line, 0, "0.005s") : line;
+                                    }),
+                              options());
   EXPECT_NE(message.find("log.csv:7: column 't' (field 1): '0.005s' is not a number"),
             std::string::npos)
       << message;
-  message = error(write(header(7), 300, [&](int i, const std::string& line) {
-    return i == 6 ? replaceField(line, 21, " ") : line;
-  }), options());
+  message = error(write(header(7), 300,
+                        [&](int i, const std::string& line) {
+                          return i == 6 ? replaceField(line, 21, " ") : line;
+                        }),
+                  options());
   EXPECT_NE(message.find("log.csv:8: column 'tau7' (field 22) is empty"), std::string::npos)
       << message;
-  message = error(write(header(7), 300, [&](int i, const std::string& line) {
-    return i == 9 ? line.substr(0, line.rfind(',')) : line;
-  }), options());
+  message = error(write(header(7), 300,
+                        [&](int i, const std::string& line) {
+                          return i == 9 ? line.substr(0, line.rfind(',')) : line;
+                        }),
+                  options());
   EXPECT_NE(message.find("log.csv:11: the row has only 21 fields; column 'tau7' is field 22"),
             std::string::npos)
       << message;
-  message = error(write(header(7), 300, [&](int i, const std::string& line) {
-    return i == 9 ? replaceField(line, 3, "inf") : line;
-  }), options());
+  message = error(write(header(7), 300,
+                        [&](int i, const std::string& line) {
+                          return i == 9 ? replaceField(line, 3, "inf") : line;
+                        }),
+                  options());
   EXPECT_NE(message.find("log.csv:11: column 'q3' (field 4) is infinite"), std::string::npos)
       << message;
 }

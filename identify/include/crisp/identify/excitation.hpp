@@ -8,9 +8,9 @@
 namespace crisp::identify {
 
 struct ExcitationCriteria {
-  double velocity = 0.1;      // rad/s the joint must exceed in both directions
-  int reversals = 2;          // direction changes (from beyond +velocity to beyond -velocity)
-  double share = 0.02;        // least share of samples beyond +velocity and beyond -velocity
+  double velocity = 0.1;  // rad/s the joint must exceed in both directions
+  int reversals = 2;      // direction changes (from beyond +velocity to beyond -velocity)
+  double share = 0.02;    // least share of samples beyond +velocity and beyond -velocity
 };
 
 struct ExcitationCheck {

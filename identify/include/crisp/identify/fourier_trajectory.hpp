@@ -13,7 +13,7 @@
 namespace crisp::identify {
 
 struct FourierTrajectoryOptions {
-  double base_frequency = 0.1;     // Hz: the period is 1 / base_frequency
+  double base_frequency = 0.1;  // Hz: the period is 1 / base_frequency
   int harmonics = 5;
   double velocity_fraction = 0.5;  // of each joint's velocity limit (2 rad/s when not given)
   double acceleration = 5.0;       // rad/s^2, per joint

@@ -29,10 +29,10 @@ struct JointLog {
 
   std::string source;
   int dof = 0;
-  std::vector<double> t;                      // s, non-decreasing
+  std::vector<double> t;                                // s, non-decreasing
   std::vector<double> q_values, qd_values, tau_values;  // dof per sample, sample after sample
-  std::size_t rows = 0;                       // data rows in the file
-  std::size_t repeats_dropped = 0;            // rows equal to the previous one
+  std::size_t rows = 0;                                 // data rows in the file
+  std::size_t repeats_dropped = 0;                      // rows equal to the previous one
 
   std::size_t samples() const { return t.size(); }
   // dof x samples views: column i is sample i.
@@ -50,10 +50,10 @@ struct JointLog {
 void appendSample(JointLog& log, double t, const double* q, const double* qd, const double* tau);
 
 struct LogReadOptions {
-  int dof = 0;                   // joints the robot has: the log must have exactly these
-  std::string robot_name;        // for messages
+  int dof = 0;             // joints the robot has: the log must have exactly these
+  std::string robot_name;  // for messages
   std::size_t minimum_samples = 200;
-  ProgressCallback progress;     // optional
+  ProgressCallback progress;  // optional
 };
 
 // Throws LogError on a missing or misnamed column, a joint count that does not match,

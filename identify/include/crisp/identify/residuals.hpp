@@ -11,19 +11,26 @@
 namespace crisp::identify {
 
 struct Residuals {
-  std::vector<double> t;  // time of each kept sample (s)
-  Eigen::MatrixXd qd;     // samples x dof: column j holds joint j's velocities
-  Eigen::MatrixXd r;      // samples x dof: measured minus model torque (Nm)
-  Eigen::MatrixXd gravity;  // samples x dof: the model's gravity torque g(q), or empty
+  std::vector<double> t;         // time of each kept sample (s)
+  Eigen::MatrixXd qd;            // samples x dof: column j holds joint j's velocities
+  Eigen::MatrixXd r;             // samples x dof: measured minus model torque (Nm)
+  Eigen::MatrixXd gravity;       // samples x dof: the model's gravity torque g(q), or empty
   std::size_t edge_dropped = 0;  // log samples without a two-sided differentiator window
 
   std::size_t samples() const { return t.size(); }
 };
 
-// window: total width of the differentiator's time window (s); with_gravity: also keep
-// g(q) (for the fit's gravity nuisance term).
-Residuals inverseDynamicsResiduals(const Model& model, const JointLog& log, double window,
-                                   bool with_gravity = true,
-                                   const ProgressCallback& progress = {});
+struct ResidualOptions {
+  double window = 0.1;       // total width of the differentiator's time window (s)
+  bool with_gravity = true;  // also keep g(q), for the fit's gravity nuisance term
+  // The torque column lags the state by this many samples: sample i's state is paired
+  // with sample i + torque_lag's torque. A backend that reports the torque it applied
+  // over the last period (crisp run's sim) logs it one sample late: 1.
+  int torque_lag = 0;
+  ProgressCallback progress;
+};
+
+Residuals inverseDynamicsResiduals(const Model& model, const JointLog& log,
+                                   const ResidualOptions& options = {});
 
 }  // namespace crisp::identify
