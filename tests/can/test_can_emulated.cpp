@@ -167,7 +167,7 @@ TEST(EmulatedBus, TracksLikeTheDirectSimulationUpToQuantisation) {
     EXPECT_EQ(s.malformed, 0u) << j;
     EXPECT_EQ(s.replies, static_cast<std::uint64_t>(ticks - 1)) << j;
   }
-  expectZeroTorqueAndDisabled(config, backend->emulator().records());
+  expectZeroTorqueAndDisabled(config, waitForExits(backend->emulator(), 2));
 }
 
 TEST(EmulatedBus, StartUpRefusesAMissingMotor) {

@@ -574,6 +574,10 @@ void CanBackend::start(const loop::BackendState& /*initial: the motors say where
 
 void CanBackend::stop() noexcept {
   if (!running_) return;
+  // Replies to the last tick's commands may still be on their way; they come before the
+  // answers to the zero-torque and exit frames, so they count towards the wait too.
+  int expected = 2 * dof();
+  for (int j = 0; j < dof(); ++j) expected += motors_[j].awaiting ? 1 : 0;
   enterSafeState();
   // Let the frames leave and the motors answer before the caller closes the sockets.
   const double deadline = monotonicSeconds() + config_.options.startup_timeout;
@@ -581,7 +585,7 @@ void CanBackend::stop() noexcept {
   const int n = static_cast<int>(buses_.size());
   for (int b = 0; b < n; ++b) fds[b] = {buses_[b].socket.fd(), POLLIN, 0};
   int answers = 0;
-  while (answers < 2 * dof()) {
+  while (answers < expected) {
     const double remaining = deadline - monotonicSeconds();
     if (remaining <= 0.0) break;
     const timespec timeout = toTimespec(remaining);
