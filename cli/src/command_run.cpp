@@ -19,6 +19,9 @@
 
 #include "command.hpp"
 #include "crisp/algorithms/algorithms.hpp"
+#include "crisp/can/can_backend.hpp"
+#include "crisp/can/can_error.hpp"
+#include "crisp/can/can_run_options.hpp"
 #include "crisp/control/controller.hpp"
 #include "crisp/loop/control_loop.hpp"
 #include "crisp/loop/log_writer.hpp"
@@ -63,6 +66,7 @@ struct RunOptions {
   bool no_plant_friction = false;
   unsigned seed = 1;
   bool no_status = false;
+  can::CanRunOptions can;  // --backend can
 };
 
 // "0.5" (every kind) or "pose=0.2,joint=0.5,wrench=0.1,stiffness=1" (the kinds named).
@@ -190,6 +194,48 @@ loop::SafetyConfig safetyConfig(const RunOptions& options, const RobotDescriptio
   }
   safety.joint_limit_margin = options.limit_margin;
   return safety;
+}
+
+// The robot preset's CAN joint map with the command line's choices applied.
+can::CanConfig canConfig(const RunOptions& options, const RobotDescription& robot) {
+  if (robot.preset_path.empty() || !can::hasCanConfig(robot.preset_path))
+    throw UsageError("--backend can: robot " + robot.name +
+                     " has no CAN joint map (a `can:` block " + "in its preset " +
+                     (robot.preset_path.empty() ? "file" : robot.preset_path) +
+                     "; see crisp-can(1)); robots with one: fr3_can_testarm");
+  try {
+    return can::applyRunOptions(can::loadCanConfig(robot.preset_path), options.can,
+                                1.0 / options.rate);
+  } catch (const can::CanError& e) {
+    throw UsageError(e.what());
+  }
+}
+
+VectorX modelTorqueLimits(const Model& model) {
+  VectorX limits(model.dof());
+  for (int i = 0; i < model.dof(); ++i) limits[i] = model.joints[i].limits.effort;
+  return limits;
+}
+
+// Per motor: what the bus delivered during the run.
+json canSummary(const can::CanBackend& bus) {
+  json motors = json::array();
+  for (int j = 0; j < bus.dof(); ++j) {
+    const can::MotorStatistics m = bus.statistics(j);
+    motors.push_back({{"joint", bus.config().joints[j].joint},
+                      {"model", bus.config().joints[j].model},
+                      {"replies", m.replies},
+                      {"missing", m.missing},
+                      {"late", m.late},
+                      {"malformed", m.malformed},
+                      {"send_failures", m.send_failures},
+                      {"max_consecutive_misses", m.max_consecutive_misses},
+                      {"status", m.status},
+                      {"temperature_c", m.temperature}});
+  }
+  return {{"motors", motors},
+          {"unknown_frames", bus.unknownFrames()},
+          {"fault", bus.fault() == can::CanFault::kNone ? json(nullptr) : json(bus.lastError())}};
 }
 
 // Blocks SIGINT and SIGTERM in the threads created while it lives (they inherit the mask),
@@ -372,6 +418,15 @@ void printSummary(const json& j) {
                  f["tick"].get<std::uint64_t>(), f["t"].get<double>(),
                  f["detail"].get<std::string>());
   }
+  if (j.contains("backend_error"))
+    fmt::print("  backend    {}\n", j["backend_error"].get<std::string>());
+  if (j.contains("can")) {
+    for (const json& m : j["can"]["motors"])
+      fmt::print("  can        {} ({}): {} replies, {} missing, {} late, {} malformed\n",
+                 m["joint"].get<std::string>(), m["model"].get<std::string>(),
+                 m["replies"].get<std::uint64_t>(), m["missing"].get<std::uint64_t>(),
+                 m["late"].get<std::uint64_t>(), m["malformed"].get<std::uint64_t>());
+  }
   if (j.contains("input_error"))
     fmt::print("  input      {}\n", j["input_error"].get<std::string>());
   if (!j["log"].is_null())
@@ -388,8 +443,12 @@ void printSummary(const json& j) {
 }
 
 void validateOptions(const RunOptions& o) {
-  if (o.backend != "sim")
-    throw UsageError("--backend: unknown backend '" + o.backend + "'; available: sim");
+  if (o.backend != "sim" && o.backend != "can")
+    throw UsageError("--backend: unknown backend '" + o.backend + "'; available: sim, can");
+  if (o.backend != "can" &&
+      (o.can.emulate || o.can.injectsFaults() || !o.can.interfaces.empty() ||
+       o.can.reply_timeout != 0.0 || o.can.max_misses != 0 || o.can.clear_errors))
+    throw UsageError("the --can-* options need --backend can");
   if (!(o.rate >= 100.0 && o.rate <= 10000.0))
     throw UsageError("--rate must be within 100..10000 Hz, got " + fmt::format("{}", o.rate));
   if (!(o.duration >= 0.0) || !std::isfinite(o.duration))
@@ -412,9 +471,11 @@ int runCommand(const RunOptions& options) {
   const RobotDescription robot = options.robot.resolve();
   const Model model = robot.loadModel();
   const int n = model.dof();
-  if (robot.mjcf_path.empty())
-    throw UsageError("the sim backend needs a MuJoCo model of " + robot.name +
-                     ": give --mjcf FILE");
+  const bool on_can = options.backend == "can";
+  const bool simulated = !on_can || options.can.emulate;
+  if (simulated && robot.mjcf_path.empty())
+    throw UsageError(std::string(on_can ? "--can-emulate" : "the sim backend") +
+                     " needs a MuJoCo model of " + robot.name + ": give --mjcf FILE");
   const loop::WatchdogConfig watchdog = parseWatchdog(options.watchdog);
   const loop::RealtimeMode realtime_mode = options.realtime.empty() ? loop::RealtimeMode::kOff
                                            : options.realtime == "require"
@@ -422,15 +483,45 @@ int runCommand(const RunOptions& options) {
                                                : loop::RealtimeMode::kTry;
 
   // Everything that can be wrong is checked before the loop starts.
-  const Parameters parameters = loadParameters(options, robot, model);
+  Parameters parameters = loadParameters(options, robot, model);
+  const VectorX home = homeConfiguration(robot, model);
+  std::optional<can::CanConfig> can_config;
+  if (on_can) {
+    can_config = canConfig(options, robot);
+    // The controller's torque limit is the smaller of the model's and the motor's.
+    control::ControllerParameters& p = parameters.preset.parameters;
+    const VectorX model_limits =
+        p.torque_limit.size() == n ? p.torque_limit : modelTorqueLimits(model);
+    p.torque_limit = can::smallerTorqueLimits(model_limits, *can_config);
+  }
   control::Controller controller;
   controller.configure(model, parameters.preset.parameters);
-  const VectorX home = homeConfiguration(robot, model);
-  sim::MujocoPlant plant(robot.mjcf_path, model, plantOptions(options, robot, model, home));
+  std::unique_ptr<loop::Backend> backend;
+  if (!on_can) {
+    backend = std::make_unique<sim::MujocoPlant>(robot.mjcf_path, model,
+                                                 plantOptions(options, robot, model, home));
+  } else {
+    std::unique_ptr<can::EmulatedPlant> emulated_joints;
+    if (options.can.emulate) {
+      sim::PlantOptions plant_options = plantOptions(options, robot, model, home);
+      plant_options.free_running = true;  // the emulated bus paces it, one step per command
+      auto mujoco = std::make_unique<sim::MujocoPlant>(robot.mjcf_path, model, plant_options);
+      mujoco->setConfiguration(home);
+      emulated_joints = std::make_unique<can::BackendPlant>(std::move(mujoco));
+    }
+    try {
+      can::faultInjection(options.can, *can_config);  // bad fault options are bad usage
+    } catch (const can::CanError& e) {
+      throw UsageError(e.what());
+    }
+    // A missing interface or kernel support is a failure (exit 1), not bad usage.
+    backend =
+        can::makeRunCanBackend(*can_config, options.can, std::move(emulated_joints), options.fast);
+  }
+  loop::Backend& plant = *backend;
   loop::BackendState initial;
   initial.q = home;
   initial.qd = VectorX::Zero(n);
-  plant.start(initial);
 
   std::optional<loop::TargetSchedule> schedule;
   std::string targets_name = "hold the start pose";
@@ -491,6 +582,9 @@ int runCommand(const RunOptions& options) {
                  "stream, so the watchdog may hold between targets\n";
 
   RunOutcome outcome;
+  // Last before the loop: a CAN backend enables its motors here, so nothing may fail between
+  // this and the first tick.
+  plant.start(initial);
   g_stop_requested.store(false);
   installStopHandlers();
   {
@@ -541,7 +635,9 @@ int runCommand(const RunOptions& options) {
     outcome.log_path = options.log;
     outcome.log_rows = writer->finish();
   }
-  const json summary = summaryJson(outcome, loop, model, config.safety.joint_limit_margin);
+  json summary = summaryJson(outcome, loop, model, config.safety.joint_limit_margin);
+  if (const can::CanBackend* bus = can::findCanBackend(plant)) summary["can"] = canSummary(*bus);
+  if (stats.faulted() && !plant.lastError().empty()) summary["backend_error"] = plant.lastError();
   if (options.json) {
     printJson(summary);
   } else {
@@ -562,7 +658,8 @@ void addRunCommand(CLI::App& app, int& exit_code) {
       "run", "Run the controller in its real-time loop on the MuJoCo plant (Ctrl-C stops)");
   auto options = std::make_shared<RunOptions>();
   options->robot.addOptions(*command);
-  command->add_option("--backend", options->backend, "Plant or robot: sim (default, MuJoCo)");
+  command->add_option("--backend", options->backend,
+                      "Plant or robot: sim (default, MuJoCo) or can (MIT-protocol motors)");
   auto* preset = command->add_option(
       "--preset", options->preset,
       "Controller preset of the robot (default cartesian_impedance; see crisp-presets(5))");
@@ -609,6 +706,33 @@ void addRunCommand(CLI::App& app, int& exit_code) {
                     "Sim: no joint friction in the plant");
   command->add_option("--seed", options->seed, "Sim: measurement-noise seed");
   command->add_flag("--no-status", options->no_status, "No live status line on the terminal");
+  // --backend can (crisp-can(1)).
+  can::CanRunOptions& c = options->can;
+  command->add_option("--can-interface", c.interfaces,
+                      "CAN: NAME for every joint, or OLD=NEW per bus of the joint map");
+  command->add_option("--can-reply-timeout", c.reply_timeout,
+                      "CAN: reply deadline after the commands (s; default: the preset's)");
+  command->add_option("--can-max-misses", c.max_misses,
+                      "CAN: ticks in a row without a usable reply that fault a motor");
+  command->add_flag("--can-clear-errors", c.clear_errors,
+                    "CAN: clear Damiao motor errors at start-up instead of refusing to start");
+  command->add_flag("--can-emulate", c.emulate,
+                    "CAN: an emulated motor bus whose joints the MuJoCo plant moves");
+  command->add_option("--can-emulate-drop", c.drop, "CAN emulator: fraction of replies lost");
+  command->add_option("--can-emulate-delay", c.delay, "CAN emulator: reply delay (s)");
+  command->add_option("--can-emulate-corrupt", c.corrupt,
+                      "CAN emulator: fraction of replies with a flipped bit");
+  command->add_option("--can-emulate-after", c.after,
+                      "CAN emulator: the drop, delay and corrupt faults begin after S seconds");
+  command->add_option("--can-emulate-silence-after", c.silence_after,
+                      "CAN emulator: every reply stops after S seconds");
+  command->add_option("--can-emulate-error", c.error,
+                      "CAN emulator: JOINT:CODE[@S], a motor error code (at S seconds)");
+  command->add_option("--can-emulate-absent", c.absent,
+                      "CAN emulator: a motor that never answers (repeatable)");
+  command->add_option("--can-emulate-joint", c.joint,
+                      "CAN emulator: drop, delay, corrupt and silence only this joint");
+  command->add_option("--can-emulate-seed", c.seed, "CAN emulator: seed of the random faults");
   command->callback([options, realtime, &exit_code] {
     if (realtime->count() > 0 && options->realtime.empty()) options->realtime = "try";
     exit_code = runCommand(*options);

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   addRunCommand(app, exit_code);
   addIdentifyFrictionCommand(app, exit_code);
   addExciteCommand(app, exit_code);
+  addCanCommand(app, exit_code);
   app.parse_complete_callback([&] {
     if (!data_dir.empty()) setDataDirectoryOverride(data_dir);
   });

@@ -17,3 +17,9 @@ target_link_libraries(test_can_cli PRIVATE crisp_cli crisp::can yaml-cpp)
 # The emulated bus driven by the MuJoCo plant (sim::MujocoPlant through BackendPlant).
 crisp_add_test(test_can_mujoco test_can_mujoco.cpp)
 target_link_libraries(test_can_mujoco PRIVATE crisp::can yaml-cpp)
+
+# `crisp run --backend can`, through the binary.
+crisp_add_test(test_can_run_cli test_can_run_cli.cpp)
+target_link_libraries(test_can_run_cli PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(test_can_run_cli PRIVATE CRISP_BINARY="$<TARGET_FILE:crisp>")
+add_dependencies(test_can_run_cli crisp)

@@ -15,8 +15,6 @@
 #include "robot_catalog.hpp"
 
 namespace crisp::cli {
-void addCanCommand(CLI::App& app, int& exit_code);
-
 namespace {
 
 struct Result {

@@ -15,15 +15,14 @@
 #include <sstream>
 #include <thread>
 
+#include "shell_command.hpp"
+
 extern char** environ;
 
 namespace crisp {
 namespace {
 
-struct CommandResult {
-  int exit_code;
-  std::string out;
-};
+using test::CommandResult;
 
 // out: stdout and stderr, or stdout alone with stderr_to set (a file for stderr).
 CommandResult crisp(const std::string& arguments, const std::string& input = "",
@@ -31,13 +30,7 @@ CommandResult crisp(const std::string& arguments, const std::string& input = "",
   std::string command = std::string(CRISP_BINARY) + " " + arguments +
                         (stderr_to.empty() ? " 2>&1" : " 2>" + stderr_to);
   if (!input.empty()) command = "printf '%s' '" + input + "' | " + command;
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (std::size_t got = fread(buffer.data(), 1, buffer.size(), pipe))
-    out.append(buffer.data(), got);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return test::runShell(command);
 }
 
 // stdout only, parsed.
