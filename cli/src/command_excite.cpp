@@ -16,6 +16,7 @@
 #include "crisp/presets/presets.hpp"
 #include "crisp/sim/mujoco_plant.hpp"
 #include "robot_catalog.hpp"
+#include "robot_plant.hpp"
 
 namespace crisp::cli {
 namespace {
@@ -77,20 +78,9 @@ int excite(const ExciteOptions& options) {
   }
   const loop::TargetSchedule schedule(std::move(samples));
 
-  sim::PlantOptions plant_options;
-  plant_options.period = 1.0 / kRate;
-  plant_options.firmware_gravity_compensation = robot.firmware_gravity_compensation;
-  plant_options.friction = !options.no_plant_friction && !robot.friction_fp1.empty();
-  if (plant_options.friction) {
-    const auto vector = [n](const std::vector<double>& v) {
-      return VectorX(Eigen::Map<const Eigen::VectorXd>(v.data(), n));
-    };
-    plant_options.true_friction.fp1 = vector(robot.friction_fp1);
-    plant_options.true_friction.fp2 = vector(robot.friction_fp2);
-    plant_options.true_friction.fp3 = vector(robot.friction_fp3);
-  }
   trajectory.evaluate(0.0, q.data(), nullptr, nullptr);  // at rest there
-  plant_options.home = q;
+  sim::PlantOptions plant_options =
+      robotPlantOptions(robot, model, q, 1.0 / kRate, !options.no_plant_friction);
   plant_options.noise_qd = options.noise_qd;
   plant_options.noise_tau = options.noise_tau;
   plant_options.seed = options.seed;

@@ -30,6 +30,7 @@
 #include "crisp/presets/presets.hpp"
 #include "crisp/sim/mujoco_plant.hpp"
 #include "robot_catalog.hpp"
+#include "robot_plant.hpp"
 
 namespace crisp::cli {
 namespace {
@@ -157,22 +158,10 @@ VectorX homeConfiguration(const RobotDescription& robot, const Model& model) {
 
 sim::PlantOptions plantOptions(const RunOptions& options, const RobotDescription& robot,
                                const Model& model, const VectorX& home) {
-  const int n = model.dof();
-  sim::PlantOptions plant;
-  plant.period = 1.0 / options.rate;
-  plant.firmware_gravity_compensation = robot.firmware_gravity_compensation;
-  plant.friction = !options.no_plant_friction && !robot.friction_fp1.empty();
-  if (plant.friction) {
-    const auto vector = [n](const std::vector<double>& v) {
-      return VectorX(Eigen::Map<const Eigen::VectorXd>(v.data(), n));
-    };
-    plant.true_friction.fp1 = vector(robot.friction_fp1);
-    plant.true_friction.fp2 = vector(robot.friction_fp2);
-    plant.true_friction.fp3 = vector(robot.friction_fp3);
-  }
+  sim::PlantOptions plant =
+      robotPlantOptions(robot, model, home, 1.0 / options.rate, !options.no_plant_friction);
   plant.payload_mass = options.payload;
   plant.scene = options.scene;
-  plant.home = home;
   plant.seed = options.seed;
   plant.free_running = options.fast;
   return plant;

@@ -140,6 +140,18 @@ RobotDescription loadRobotPreset(const std::string& name) {
                   "friction vectors need one value per joint (" + std::to_string(n) + ")");
     }
   }
+  robot.rotor_inertia =
+      optional<std::vector<double>>(root, file, "rotor_inertia", "a list of numbers (kg m^2)", {});
+  if (!robot.rotor_inertia.empty() && robot.rotor_inertia.size() != n) {
+    presetError(file, root["rotor_inertia"],
+                "key 'rotor_inertia' has " + std::to_string(robot.rotor_inertia.size()) +
+                    " values; expected one per joint (" + std::to_string(n) + ")");
+  }
+  for (double b : robot.rotor_inertia) {
+    if (!(b >= 0.0) || !std::isfinite(b))
+      presetError(file, root["rotor_inertia"],
+                  "key 'rotor_inertia' must hold finite values >= 0 (kg m^2)");
+  }
   if (!robot.home.empty() && robot.home.size() != n) {
     presetError(file, root["home"],
                 "key 'home' has " + std::to_string(robot.home.size()) +

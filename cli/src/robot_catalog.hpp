@@ -27,6 +27,9 @@ struct RobotDescription {
   // The robot's friction (friction: {fp1, fp2, fp3} of the sigmoid model), empty if
   // unknown; the simulator uses it as the plant's true friction.
   std::vector<double> friction_fp1, friction_fp2, friction_fp3;
+  // Reflected rotor inertia per joint (kg m^2) for the simulator only (rotor_inertia:);
+  // the controller's model is the URDF's rigid links. Empty if not given.
+  std::vector<double> rotor_inertia;
 
   Model loadModel() const;
 };

@@ -219,6 +219,7 @@ struct MujocoPlant::Impl {
   detail::MujocoAlignment map;
   int ee_body = 0;
   Transform ee_in_body;               // end-effector frame in the MuJoCo body frame
+  VectorX rotor_inertia;              // per joint (kg m^2), MuJoCo's armature
   std::vector<bool> carries_payload;  // per joint: the end-effector body is downstream
   std::vector<mjtNum> jacp, jacr;     // 3 x nv each
 
@@ -281,6 +282,14 @@ MujocoPlant::MujocoPlant(const std::string& mjcf_path, const Model& model,
   s.viscous = perJoint(f.viscous, dof, "viscous");
   s.offset = perJoint(f.offset, dof, "offset");
   s.use_friction = options.friction;
+  if (options.rotor_inertia.size() != 0 && options.rotor_inertia.size() != dof) {
+    throw std::invalid_argument(
+        "plant option rotor_inertia: " + std::to_string(options.rotor_inertia.size()) +
+        " values, expected " + std::to_string(dof) + " or none");
+  }
+  s.rotor_inertia =
+      options.rotor_inertia.size() == dof ? options.rotor_inertia : VectorX::Zero(dof);
+  for (int i = 0; i < dof; ++i) requireNonNegative(s.rotor_inertia[i], "rotor_inertia");
   s.tau_cmd.setZero(dof);
   s.tau_firmware.setZero(dof);
   s.tau_friction.setZero(dof);
@@ -349,6 +358,8 @@ MujocoPlant::MujocoPlant(const std::string& mjcf_path, const Model& model,
     body.com = com;
     detail::setBodyInertias(m, s.map, bodies);
   }
+
+  for (int i = 0; i < dof; ++i) m->dof_armature[s.map.dof_adr[i]] = s.rotor_inertia[i];
 
   s.carries_payload.assign(dof, false);
   for (int i = 0; i < dof; ++i) {
@@ -447,7 +458,9 @@ loop::BackendStatus MujocoPlant::read(loop::BackendState& state) noexcept {
   for (int i = 0; i < dof; ++i) {
     state.q[i] = s.d->qpos[s.map.qpos_adr[i]] + s.noise(o.noise_q);
     state.qd[i] = s.d->qvel[s.map.dof_adr[i]] + s.noise(o.noise_qd);
-    state.tau_measured[i] = s.tau_cmd[i] + s.tau_firmware[i] + s.noise(o.noise_tau);
+    // qacc: the acceleration of the last step, the one the last command produced.
+    state.tau_measured[i] = s.tau_cmd[i] + s.tau_firmware[i] -
+                            s.rotor_inertia[i] * s.d->qacc[s.map.dof_adr[i]] + s.noise(o.noise_tau);
     state.tau_external[i] = s.tau_external[i] + s.noise(o.noise_tau);
   }
   state.wrench = s.wrench;

@@ -74,6 +74,41 @@ TEST(MujocoPlant, FallsWithZeroTorqueAndNoCompensation) {
   }
 }
 
+// Rotor inertia B (MuJoCo armature) adds to the joint-space inertia: from rest under
+// gravity-cancelling torque plus a step, qdd = (M + B)^-1 tau_step with libcrisp's CRBA;
+// and the measured torque stays link-side, RNEA(q, qd, qdd) of the rigid links.
+TEST(MujocoPlant, RotorInertiaAddsToTheJointInertiaAndStaysOutOfTheMeasuredTorque) {
+  const test::PlantRobot robot = test::loadPlantRobot(test::robotFrames("fr3"));
+  const int n = robot.model.dof();
+  PlantOptions options = test::quietOptions(robot);
+  options.rotor_inertia = VectorX::LinSpaced(n, 0.08, 0.02);
+  MujocoPlant plant(robot.mjcf, robot.model, options);
+  Data data(robot.model);
+  VectorX step = VectorX::Zero(n);
+  step[3] = 1.0;
+  step[6] = 0.2;
+  BackendState before, after;
+  plant.read(before);
+  VectorX tau = gravity(robot.model, data, before.q) + step;
+  plant.write(tau);
+  plant.read(after);
+  const double dt = options.period;
+  const VectorX qdd = (after.qd - before.qd) / dt;
+  MatrixX inertia = crba(robot.model, data, before.q);
+  inertia.diagonal() += options.rotor_inertia;
+  const VectorX expected = inertia.ldlt().solve(step);
+  EXPECT_LT(test::maxAbsDifference(qdd, expected), 1e-6 * expected.cwiseAbs().maxCoeff())
+      << "qdd " << qdd.transpose() << "\nexpected " << expected.transpose();
+  // Without the rotor the same step would accelerate joint 7 several times faster.
+  const VectorX rigid = crba(robot.model, data, before.q).ldlt().solve(step);
+  EXPECT_GT(std::abs(rigid[6]), 2.0 * std::abs(expected[6]));
+  // Link-side torque: what the rigid links took, not what the motors gave.
+  const VectorX link = rnea(robot.model, data, before.q, before.qd, qdd);
+  EXPECT_LT(test::maxAbsDifference(after.tau_measured, link), 1e-6)
+      << "tau_measured " << after.tau_measured.transpose() << "\nRNEA " << link.transpose();
+  EXPECT_GT(test::maxAbsDifference(after.tau_measured, tau), 1e-3);
+}
+
 // Joint 7 of the FR3 (vertical at home, small inertia) driven by a constant torque well
 // below fp1: friction slows it to the velocity where tau_f(qd) equals the drive, and the
 // controller adding tau_f(qd) recovers the frictionless motion.

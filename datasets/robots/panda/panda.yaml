@@ -16,6 +16,12 @@ safe_state: joint_damping             # joint_damping | zero_torque
 safe_damping: [10, 10, 10, 10, 1, 1, 0.5]   # Nm s/rad, per joint
 # (chosen so that D*qd_max <= 0.45*tau_max and, for a 1 kHz loop without rotor inertia,
 #  D*dt <= 0.4*min_q M_ii; i.e. stable when applied explicitly in the MJCF model)
+# Simulator only: reflected rotor inertia per joint (kg m^2, MuJoCo armature), not in the
+# controller's model. Franka publishes none; these are assumed, of the order of a 100:1
+# harmonic drive's motor (larger motors on joints 1-4). Without it the bare link 7
+# (0.0049 kg m^2) cannot take the original presets' 10 Nm s/rad rotational damping in a
+# 1 kHz loop (dt d / I = 2.04 > 2: joint 7 chatters), which the real arm can.
+rotor_inertia: [0.05, 0.05, 0.05, 0.05, 0.02, 0.02, 0.02]
 # Gaz 2019 sigmoid friction: tau_f = fp1/(1+exp(-fp2 (qd+fp3))) - fp1/(1+exp(-fp2 fp3))
 friction:
   fp1: [0.54615, 0.87224, 0.64068, 1.2794, 0.83904, 0.30301, 0.56489]

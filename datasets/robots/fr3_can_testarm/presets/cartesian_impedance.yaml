@@ -1,13 +1,10 @@
-# crisp controller preset: Cartesian impedance, Franka Research 3 (crisp-presets(5)).
-# Values: the FR3 Cartesian impedance configuration of the original CRISP controllers
-# (reference/crisp-controllers.md): task stiffness 600 N/m and 30 Nm/rad, damping 60 / 10,
-# nullspace stiffness 5, friction and Coriolis compensation on. Gravity compensation off:
-# Franka compensates gravity in its own firmware. Everything else is the original's default,
-# written out so the whole configuration reads here.
-# Note for simulation: d_rot 10 Nm s/rad is more than a 1 kHz loop can apply to the bare
-# link 7 of fr3.xml (0.0049 kg m^2, no rotor inertia): dt * d / I = 2.04 > 2, so joint 7
-# chatters in MuJoCo; the real arm's reflected rotor inertia makes it well damped.
-description: Cartesian impedance (CRISP's FR3 values), soft in contact
+# crisp controller preset: Cartesian impedance for the FR3 CAN TEST ARM (not a real robot).
+# The fr3 preset's values (CRISP's FR3 configuration) with what MIT-protocol motors need:
+# gravity compensation by the controller (the motors apply the commanded torque only), the
+# joint-limit barrier on (nothing else stops them at the limits), and rotational damping
+# 2 Nm s/rad instead of 10: the emulated joints are the bare MJCF links (no rotor inertia)
+# and every reply is one tick old, so 10 on link 7 (0.0049 kg m^2) would chatter.
+description: Cartesian impedance for the CAN test arm (CRISP's FR3 gains), soft in contact
 task:
   k_pos_x: 600.0
   k_pos_y: 600.0
@@ -35,8 +32,8 @@ joint_limit_repulsion:
   enabled: true          # nothing else stops MIT motors at the joint limits
 use_gravity_compensation: true   # MIT motors apply the commanded torque only
 use_coriolis_compensation: true
-use_friction: true
-# Gaz et al. 2019 sigmoid friction (also the original's FR3 defaults).
+use_friction: false     # these motors' friction is unknown: identify it (crisp identify-friction)
+# The FR3's friction (Gaz et al. 2019), off above: not these motors'.
 friction:
   fp1: [0.54615, 0.87224, 0.64068, 1.2794, 0.83904, 0.30301, 0.56489]
   fp2: [5.1181, 9.0657, 10.136, 5.5903, 8.3469, 17.133, 10.336]

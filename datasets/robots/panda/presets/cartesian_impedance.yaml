@@ -6,9 +6,8 @@
 # nullspace stiffness 5, friction and Coriolis compensation on. Gravity compensation off:
 # Franka compensates gravity in its own firmware. Everything else is the original's default,
 # written out so the whole configuration reads here.
-# Note for simulation: d_rot 10 Nm s/rad is more than a 1 kHz loop can apply to the bare
-# link 7 of panda.xml (0.0049 kg m^2, no rotor inertia): dt * d / I = 2.04 > 2, so joint 7
-# chatters in MuJoCo; the real arm's reflected rotor inertia makes it well damped.
+# Simulation: d_rot 10 Nm s/rad needs the rotor inertia the robot preset gives the sim
+# (rotor_inertia:); on the bare link 7 (0.0049 kg m^2) a 1 kHz loop would chatter.
 description: Cartesian impedance (CRISP's FR3 values), soft in contact
 task:
   k_pos_x: 600.0

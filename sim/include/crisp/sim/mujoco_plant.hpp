@@ -4,10 +4,10 @@
 //
 // What read() reports, as a torque-controlled arm with joint torque sensors would:
 // - q, qd: MuJoCo's joint positions and velocities (+ noise_q, noise_qd).
-// - tau_measured: the torque the actuators put on the joints, tau_cmd + the firmware's
-//   gravity torque (when firmware_gravity_compensation) + noise_tau. The joint friction
-//   is not subtracted: as in the identification convention tau_measured = M qdd + C qd +
-//   g + tau_friction - tau_external (Gaz et al. 2019), it shows in tau_measured - RNEA.
+// - tau_measured: the torque the actuators put on the links, tau_cmd + the firmware's
+//   gravity torque (when firmware_gravity_compensation) - rotor_inertia * qdd + noise_tau. The
+//   joint friction is not subtracted: as in the identification convention tau_measured = M qdd + C
+//   qd + g + tau_friction - tau_external (Gaz et al. 2019), it shows in tau_measured - RNEA.
 // - tau_external: torque the environment exerts on the arm, sum over contacts of
 //   J_c^T f_c (the simulated contact forces on the arm's bodies, at the contact points)
 //   plus J^T of setExternalWrench(); a perfect observer's estimate, + noise_tau.
@@ -45,9 +45,14 @@ struct PlantOptions {
   // mass and inertia change); unknown to the controller's model and to the firmware.
   double payload_mass = 0.0;                // kg
   Vector3d payload_com = Vector3d::Zero();  // in the end-effector frame (m)
-  double noise_q = 0.0;                     // measurement noise std, Gaussian (rad)
-  double noise_qd = 0.0;                    // (rad/s)
-  double noise_tau = 0.0;                   // (Nm): tau_measured and tau_external
+  // Reflected rotor inertia per joint (kg m^2), MuJoCo's armature: the motor side of a
+  // geared joint, unknown to the controller's rigid-body model. tau_measured stays the
+  // link-side torque (joint torque sensors sit after the gear): tau_cmd + firmware gravity
+  // - rotor_inertia * qdd. Empty: none (the bare links, as the MJCF has them).
+  VectorX rotor_inertia;
+  double noise_q = 0.0;    // measurement noise std, Gaussian (rad)
+  double noise_qd = 0.0;   // (rad/s)
+  double noise_tau = 0.0;  // (Nm): tau_measured and tau_external
   // Contact: "none", free space (contacts off); "floor", the world geoms of the MJCF (its
   // floor); "table", those and a box whose top is scene_distance below the end-effector
   // origin at `home`; "wall", those and a vertical box scene_distance beyond it, facing
