@@ -33,3 +33,10 @@ crisp_add_test(test_run_cli test_run_cli.cpp)
 target_link_libraries(test_run_cli PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(test_run_cli PRIVATE CRISP_BINARY="$<TARGET_FILE:crisp>")
 add_dependencies(test_run_cli crisp)
+
+# `crisp bench controllers` tracking part through the binary: presets reach random targets,
+# the torque rate limit holds, the JSON and the SVG figure.
+crisp_add_test(test_bench_tracking test_bench_tracking.cpp)
+target_link_libraries(test_bench_tracking PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(test_bench_tracking PRIVATE CRISP_BINARY="$<TARGET_FILE:crisp>")
+add_dependencies(test_bench_tracking crisp)

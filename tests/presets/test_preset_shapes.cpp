@@ -43,8 +43,10 @@ TEST(PresetShapes, Ros2FileSecondControllerMapsToTheNativeOperationalSpacePreset
       presets::loadPresetFile(presetData("fr3_controllers_ros2.yaml"), fr3(),
                               controllerOption("operational_space_controller"));
   const LoadedPreset native = fr3Preset("operational_space");
+  // The shipped preset's one departure from the original: a slower target filter, which
+  // keeps OSC's torque within max_delta_tau on jumping targets (see the preset file).
   EXPECT_EQ(presets::parameterDifferences(ros.parameters, native.parameters),
-            std::vector<std::string>{});
+            std::vector<std::string>{"filter.target_pose"});
   EXPECT_TRUE(ros.parameters.use_operational_space);
   EXPECT_EQ(ros.parameters.nullspace.projector, control::NullspaceProjector::kDynamic);
 }

@@ -7,6 +7,11 @@
 # the other FR3 presets. The nullspace uses the dynamic projector, the one consistent with
 # Lambda (the paper: better tracking given a good model); the rest are the original's
 # defaults. variable_max_stiffness is raised to the preset's own gains.
+# One departure from the original: filter.target_pose 0.005 (original 0.1). A jumping target
+# makes OSC's torque jump by tens of Nm per tick (Lambda Kp e), far past max_delta_tau; a
+# loop whose torque only ramps at that limit is unstable here (crisp bench controllers: the
+# arm swings into a joint limit after a 10 cm step; stable without the rate limit). A
+# 200 ms target filter keeps the torque within the limit; steps settle in about 0.9 s.
 description: Operational space control (CRISP's FR3 values), precise, less compliant
 task:
   k_pos_x: 1000.0
@@ -43,7 +48,7 @@ friction:
   fp2: [5.1181, 9.0657, 10.136, 5.5903, 8.3469, 17.133, 10.336]
   fp3: [0.039533, 0.025882, -0.04607, 0.036194, 0.026226, -0.021047, 0.0035526]
 filter:
-  target_pose: 0.1
+  target_pose: 0.005    # not the original 0.1: see the top of this file
   q: 1.0
   dq: 1.0
   output_torque: 1.0

@@ -9,6 +9,11 @@
 # friction off (no identified model). variable_max_stiffness raised to the preset's gains.
 # Check (libcrisp dynamics, 1 kHz, target filter 0.1, step of 7 cm and 0.33 rad): 0.04 mm
 # after 1 s, peak torque 34 % of the limits.
+# One departure from the original: filter.target_pose 0.005 (original 0.1). A jumping target
+# makes OSC's torque jump by tens of Nm per tick (Lambda Kp e), far past max_delta_tau; a
+# loop whose torque only ramps at that limit is unstable here (crisp bench controllers: the
+# arm swings into a joint limit after a 10 cm step; stable without the rate limit). A
+# 200 ms target filter keeps the torque within the limit; steps settle in about 0.9 s.
 description: Operational space control (CRISP's FR3 gains) on the iiwa 14
 task:
   k_pos_x: 1000.0
@@ -42,7 +47,7 @@ use_gravity_compensation: true
 use_coriolis_compensation: true
 use_friction: false
 filter:
-  target_pose: 0.1
+  target_pose: 0.005    # not the original 0.1: see the top of this file
   q: 1.0
   dq: 1.0
   output_torque: 1.0
