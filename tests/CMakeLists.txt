@@ -9,6 +9,13 @@ function(crisp_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
+# The heap-allocation counter of the no-allocation tests (replaces malloc: not with the
+# sanitizers, whose own allocators forbid it).
+if(NOT CRISP_SANITIZE)
+  add_library(crisp_allocation_counter OBJECT allocation_counter.cpp)
+  target_include_directories(crisp_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
+
 crisp_add_test(test_analytic test_analytic.cpp)
 crisp_add_test(test_dynamics_properties test_dynamics_properties.cpp)
 crisp_add_test(test_lie test_lie.cpp)
@@ -16,6 +23,7 @@ crisp_add_test(test_joint_sincos test_joint_sincos.cpp)
 # Replaces malloc, which the sanitizers' own allocators forbid.
 if(NOT CRISP_SANITIZE)
   crisp_add_test(test_no_allocation test_no_allocation.cpp)
+  target_link_libraries(test_no_allocation PRIVATE crisp_allocation_counter)
 endif()
 target_include_directories(test_joint_sincos PRIVATE ${CMAKE_SOURCE_DIR}/libcrisp/src)
 crisp_add_test(test_urdf_errors test_urdf_errors.cpp)

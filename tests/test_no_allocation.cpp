@@ -2,6 +2,8 @@
 // exist. Every operator new in this binary is counted.
 #include <gtest/gtest.h>
 
+#include "allocation_counter.hpp"
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -11,56 +13,7 @@
 #include "crisp/algorithms/lie.hpp"
 #include "test_support.hpp"
 
-// Eigen allocates with malloc, the standard library with operator new: count both.
 // glibc lets a program replace malloc and forward to its __libc_ entry points.
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void __libc_free(void*);
-
-void* malloc(std::size_t size) {
-  ++g_allocations;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  ++g_allocations;
-  return __libc_calloc(count, size);
-}
-void* realloc(void* p, std::size_t size) {
-  ++g_allocations;
-  return __libc_realloc(p, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  ++g_allocations;
-  return __libc_memalign(alignment, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) {
-  ++g_allocations;
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  ++g_allocations;
-  *out = __libc_memalign(alignment, size);
-  return *out == nullptr ? 12 /* ENOMEM */ : 0;
-}
-void free(void* p) { __libc_free(p); }
-}
-
-void* operator new(std::size_t size) {
-  if (void* p = malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { free(p); }
-void operator delete[](void* p) noexcept { free(p); }
-void operator delete(void* p, std::size_t) noexcept { free(p); }
-void operator delete[](void* p, std::size_t) noexcept { free(p); }
 
 namespace crisp {
 namespace {
@@ -78,7 +31,7 @@ TEST(NoAllocation, EveryAlgorithmRunsWithoutTheHeap) {
       qdd.emplace_back(test::randomVector(model.dof(), 5.0, rng));
     }
     std::vector<Vector6> wrenches(model.dof(), Vector6::Constant(1.0));
-    const long before = g_allocations.load();
+    const long before = crisp::test::allAllocations();
     double sink = 0.0;
     for (int k = 0; k < 50; ++k) {
       forwardKinematics(model, data, q[k]);
@@ -96,19 +49,19 @@ TEST(NoAllocation, EveryAlgorithmRunsWithoutTheHeap) {
       sink += forwardDynamics(model, data, q[k], qd[k], qdd[k])[0];
       sink += se3Log(se3Exp(Vector6::Constant(0.1)))[0] + so3Log(so3Exp(Vector3d::Ones()))[0];
     }
-    EXPECT_EQ(g_allocations.load() - before, 0) << robot.name;
+    EXPECT_EQ(crisp::test::allAllocations() - before, 0) << robot.name;
     EXPECT_TRUE(std::isfinite(sink));
   }
 }
 
 TEST(NoAllocation, TheCounterSeesEigenAndStandardLibraryAllocations) {
-  long before = g_allocations.load();
+  long before = crisp::test::allAllocations();
   Eigen::VectorXd heap_vector(1000);
   heap_vector.setZero();
-  EXPECT_GT(g_allocations.load() - before, 0);
-  before = g_allocations.load();
+  EXPECT_GT(crisp::test::allAllocations() - before, 0);
+  before = crisp::test::allAllocations();
   std::vector<int> standard(1000, 1);
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(crisp::test::allAllocations() - before, 0);
   EXPECT_EQ(standard[999] + static_cast<int>(heap_vector[0]), 1);
 }
 

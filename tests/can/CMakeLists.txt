@@ -7,7 +7,7 @@ target_link_libraries(test_can PRIVATE crisp::can yaml-cpp)
 # Counts malloc and operator new in the loop's thread (malloc is replaced: not with sanitizers).
 if(NOT CRISP_SANITIZE)
   crisp_add_test(test_can_no_allocation test_can_no_allocation.cpp)
-  target_link_libraries(test_can_no_allocation PRIVATE crisp::can yaml-cpp)
+  target_link_libraries(test_can_no_allocation PRIVATE crisp_allocation_counter crisp::can yaml-cpp)
 endif()
 
 # `crisp can monitor`, registered in process.

@@ -2,6 +2,8 @@
 // and operator new in this binary is counted (as in tests/test_no_allocation.cpp).
 #include <gtest/gtest.h>
 
+#include "allocation_counter.hpp"
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -9,55 +11,6 @@
 
 #include "control_test_support.hpp"
 #include "crisp/algorithms/lie.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void __libc_free(void*);
-
-void* malloc(std::size_t size) {
-  ++g_allocations;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  ++g_allocations;
-  return __libc_calloc(count, size);
-}
-void* realloc(void* p, std::size_t size) {
-  ++g_allocations;
-  return __libc_realloc(p, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  ++g_allocations;
-  return __libc_memalign(alignment, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) {
-  ++g_allocations;
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  ++g_allocations;
-  *out = __libc_memalign(alignment, size);
-  return *out == nullptr ? 12 /* ENOMEM */ : 0;
-}
-void free(void* p) { __libc_free(p); }
-}
-
-void* operator new(std::size_t size) {
-  if (void* p = malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { free(p); }
-void operator delete[](void* p) noexcept { free(p); }
-void operator delete(void* p, std::size_t) noexcept { free(p); }
-void operator delete[](void* p, std::size_t) noexcept { free(p); }
 
 namespace crisp::control {
 namespace {
@@ -111,7 +64,7 @@ TEST(ControllerNoAllocation, UpdateNeverTouchesTheHeap) {
       controller.reset(states[0]);
       ControllerParameters changed = p;
       changed.task.stiffness *= 0.5;
-      const long before = g_allocations.load();
+      const long before = crisp::test::allAllocations();
       double sink = 0.0;
       for (int k = 0; k < 12000; ++k) {
         const ControllerOutput& out =
@@ -123,18 +76,18 @@ TEST(ControllerNoAllocation, UpdateNeverTouchesTheHeap) {
       RobotState broken = states[1];
       broken.q[0] = std::numeric_limits<double>::quiet_NaN();
       sink += controller.update(broken, targets[1], 1e-3).tau[0];
-      EXPECT_EQ(g_allocations.load() - before, 0) << robot.name;
+      EXPECT_EQ(crisp::test::allAllocations() - before, 0) << robot.name;
       EXPECT_TRUE(std::isfinite(sink)) << robot.name;
     }
   }
 }
 
 TEST(ControllerNoAllocation, TheCounterSeesAllocations) {
-  const long before = g_allocations.load();
+  const long before = crisp::test::allAllocations();
   std::vector<int> standard(1000, 1);
   Eigen::VectorXd heap(1000);
   heap.setZero();
-  EXPECT_GT(g_allocations.load() - before, 1);
+  EXPECT_GT(crisp::test::allAllocations() - before, 1);
   EXPECT_EQ(standard[999] + static_cast<int>(heap[0]), 1);
 }
 

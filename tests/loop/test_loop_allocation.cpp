@@ -5,6 +5,8 @@
 // with test doubles (which also exercise what the controller never flags).
 #include <gtest/gtest.h>
 
+#include "allocation_counter.hpp"
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -14,77 +16,21 @@
 #include "loop_test_support.hpp"
 #include "sim_loop_support.hpp"
 
-namespace {
-thread_local bool t_counting = false;
-std::atomic<long> g_loop_allocations{0};
-inline void count() {
-  if (t_counting) g_loop_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-void beginCounting() { t_counting = true; }
-void endCounting() { t_counting = false; }
-}  // namespace
-
-// glibc lets a program replace malloc and forward to its __libc_ entry points.
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void __libc_free(void*);
-
-void* malloc(std::size_t size) {
-  count();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  count();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  count();
-  return __libc_realloc(p, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  count();
-  return __libc_memalign(alignment, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) {
-  count();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  count();
-  *out = __libc_memalign(alignment, size);
-  return *out == nullptr ? 12 /* ENOMEM */ : 0;
-}
-void free(void* p) { __libc_free(p); }
-}
-
-void* operator new(std::size_t size) {
-  if (void* p = malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { free(p); }
-void operator delete[](void* p) noexcept { free(p); }
-void operator delete(void* p, std::size_t) noexcept { free(p); }
-void operator delete[](void* p, std::size_t) noexcept { free(p); }
-
 namespace crisp::loop {
 namespace {
 
 TEST(LoopAllocation, TheCounterSeesAllocationsOnTheCountingThreadOnly) {
-  const long before = g_loop_allocations.load();
-  beginCounting();
+  const long before = crisp::test::countedAllocations();
+  crisp::test::beginCountingOnThisThread();
   void* volatile p = std::malloc(64);
   std::free(p);
   auto* volatile q = new int(3);
   delete q;
-  endCounting();
-  EXPECT_EQ(g_loop_allocations.load() - before, 2);
+  crisp::test::endCountingOnThisThread();
+  EXPECT_EQ(crisp::test::countedAllocations() - before, 2);
   std::thread other([] { delete new int(4); });  // not counting there
   other.join();
-  EXPECT_EQ(g_loop_allocations.load() - before, 2);
+  EXPECT_EQ(crisp::test::countedAllocations() - before, 2);
 }
 
 TEST(LoopAllocation, TwentyThousandTicksWithEveryEventAllocateNothing) {
@@ -96,8 +42,8 @@ TEST(LoopAllocation, TwentyThousandTicksWithEveryEventAllocateNothing) {
   config.safety.safe_damping = VectorX::Constant(7, 10.0);
   config.watchdog.timeout_s = {0.05, 0.05, 0.05, 0.05};
   config.log_capacity = 1024;  // never drained: fills, then counts drops
-  config.on_ticks_begin = beginCounting;
-  config.on_ticks_end = endCounting;
+  config.on_ticks_begin = crisp::test::beginCountingOnThisThread;
+  config.on_ticks_end = crisp::test::endCountingOnThisThread;
   ScheduledTarget a, b;
   a.t = 0.0;
   a.has_pose = true;
@@ -123,7 +69,7 @@ TEST(LoopAllocation, TwentyThousandTicksWithEveryEventAllocateNothing) {
     }
     if (tick == 19000) state.q[0] = std::nan("");
   };
-  const long before = g_loop_allocations.load();
+  const long before = crisp::test::countedAllocations();
   loop.start();
   loop.join();
   const LoopStatistics& s = loop.statistics();
@@ -132,7 +78,7 @@ TEST(LoopAllocation, TwentyThousandTicksWithEveryEventAllocateNothing) {
   EXPECT_GT(s.parameter_swaps, 0u);
   EXPECT_GT(s.ring_drops, 0u);
   EXPECT_TRUE(s.faulted());
-  EXPECT_EQ(g_loop_allocations.load() - before, 0);
+  EXPECT_EQ(crisp::test::countedAllocations() - before, 0);
 }
 
 TEST(LoopAllocation, TwelveThousandTicksOfControllerAndMujocoPlantAllocateNothing) {
@@ -141,8 +87,8 @@ TEST(LoopAllocation, TwelveThousandTicksOfControllerAndMujocoPlantAllocateNothin
   sim.config.watchdog.timeout_s = {0.05, 0.05, 0.05, 0.05};
   sim.config.log_capacity = 1024;
   sim.config.wait_for_log_space = false;  // nobody drains: the ring fills and counts drops
-  sim.config.on_ticks_begin = beginCounting;
-  sim.config.on_ticks_end = endCounting;
+  sim.config.on_ticks_begin = crisp::test::beginCountingOnThisThread;
+  sim.config.on_ticks_end = crisp::test::endCountingOnThisThread;
   const TargetSchedule schedule = demoSchedule("figure-eight", sim.homePose(), 10.0);
   sim.config.schedule = &schedule;
   ControlLoop loop(sim.model, *sim.backend, *sim.law, sim.config);
@@ -160,7 +106,7 @@ TEST(LoopAllocation, TwelveThousandTicksOfControllerAndMujocoPlantAllocateNothin
     if (tick == 6000) loop.publishParameters(stiffer);
     if (tick == 11500) state.q[5] = std::nan("");
   };
-  const long before = g_loop_allocations.load();
+  const long before = crisp::test::countedAllocations();
   loop.start();
   loop.join();
   const LoopStatistics& s = loop.statistics();
@@ -170,7 +116,7 @@ TEST(LoopAllocation, TwelveThousandTicksOfControllerAndMujocoPlantAllocateNothin
   EXPECT_GT(s.ring_drops, 0u);
   ASSERT_TRUE(s.faulted());
   EXPECT_EQ(s.faults[0].tick, 11500u);
-  EXPECT_EQ(g_loop_allocations.load() - before, 0);
+  EXPECT_EQ(crisp::test::countedAllocations() - before, 0);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // option on and contacts active. Every malloc and operator new in this binary is counted.
 #include <gtest/gtest.h>
 
+#include "allocation_counter.hpp"
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -11,56 +13,7 @@
 #include "crisp/sim/mujoco_plant.hpp"
 #include "plant_test_support.hpp"
 
-// Eigen allocates with malloc, the standard library with operator new: count both.
 // glibc lets a program replace malloc and forward to its __libc_ entry points.
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void __libc_free(void*);
-
-void* malloc(std::size_t size) {
-  ++g_allocations;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  ++g_allocations;
-  return __libc_calloc(count, size);
-}
-void* realloc(void* p, std::size_t size) {
-  ++g_allocations;
-  return __libc_realloc(p, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  ++g_allocations;
-  return __libc_memalign(alignment, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) {
-  ++g_allocations;
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  ++g_allocations;
-  *out = __libc_memalign(alignment, size);
-  return *out == nullptr ? 12 /* ENOMEM */ : 0;
-}
-void free(void* p) { __libc_free(p); }
-}
-
-void* operator new(std::size_t size) {
-  if (void* p = malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { free(p); }
-void operator delete[](void* p) noexcept { free(p); }
-void operator delete(void* p, std::size_t) noexcept { free(p); }
-void operator delete[](void* p, std::size_t) noexcept { free(p); }
 
 namespace crisp {
 namespace {
@@ -91,7 +44,7 @@ TEST(PlantNoAllocation, TenThousandTicksWithEveryOptionAndContact) {
   int contact_ticks = 0;
   int errors = 0;
 
-  const long before = g_allocations.load();
+  const long before = crisp::test::allAllocations();
   for (int k = 0; k < 10000; ++k) {
     if (plant.read(state) != loop::BackendStatus::kOk) ++errors;
     const Matrix6X& jacobian = frameJacobian(robot.model, data, state.q, robot.model.end_effector,
@@ -101,7 +54,7 @@ TEST(PlantNoAllocation, TenThousandTicksWithEveryOptionAndContact) {
     if (plant.write(tau) != loop::BackendStatus::kOk) ++errors;
     if (state.wrench[2] > 1.0) ++contact_ticks;
   }
-  const long allocations = g_allocations.load() - before;
+  const long allocations = crisp::test::allAllocations() - before;
 
   EXPECT_EQ(allocations, 0);
   EXPECT_EQ(errors, 0);
@@ -109,16 +62,16 @@ TEST(PlantNoAllocation, TenThousandTicksWithEveryOptionAndContact) {
 }
 
 TEST(PlantNoAllocation, TheCounterSeesEigenAndMujocoAllocations) {
-  long before = g_allocations.load();
+  long before = crisp::test::allAllocations();
   Eigen::VectorXd heap_vector(1000);
   heap_vector.setZero();
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(crisp::test::allAllocations() - before, 0);
   EXPECT_EQ(heap_vector[0], 0.0);
   const test::PlantRobot robot = test::loadPlantRobot(test::robotFrames("fr3"));
   sim::MujocoPlant plant(robot.mjcf, robot.model, test::quietOptions(robot));
-  before = g_allocations.load();
+  before = crisp::test::allAllocations();
   const VectorX g = plant.gravityTorque(robot.home);  // makes an mjData
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(crisp::test::allAllocations() - before, 0);
   EXPECT_GT(g.norm(), 0.0);
 }
 
