@@ -1,6 +1,8 @@
 // The crisp command as users' scripts see it: JSON contracts, exit codes, messages.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "shell_command.hpp"
 
 #include <algorithm>
 #include <array>
@@ -14,20 +16,11 @@
 namespace crisp {
 namespace {
 
-struct CommandResult {
-  int exit_code;
-  std::string out;  // stdout and stderr together
-};
+using test::CommandResult;
 
+// stdout and stderr together.
 CommandResult crisp(const std::string& arguments) {
-  const std::string command = std::string(CRISP_BINARY) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (std::size_t got = fread(buffer.data(), 1, buffer.size(), pipe))
-    out.append(buffer.data(), got);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return test::runShell(std::string(CRISP_BINARY) + " " + arguments + " 2>&1");
 }
 
 nlohmann::json json(const std::string& arguments) {

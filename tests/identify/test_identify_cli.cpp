@@ -1,7 +1,9 @@
 // `crisp identify-friction` as users run it: on a CSV of a simulated FR3, its JSON, preset
 // fragment and plot; and every kind of bad input, with its message and exit code.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "shell_command.hpp"
 
 #include <array>
 #include <cstdio>
@@ -24,17 +26,12 @@ struct CommandResult {
 
 CommandResult crisp(const std::string& arguments, const test::TempDir& dir) {
   const std::string err_file = dir.file("stderr.txt");
-  const std::string command = std::string(CRISP_BINARY) + " " + arguments + " 2>" + err_file;
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (std::size_t got = fread(buffer.data(), 1, buffer.size(), pipe))
-    out.append(buffer.data(), got);
-  const int status = pclose(pipe);
+  const test::CommandResult run =
+      test::runShell(std::string(CRISP_BINARY) + " " + arguments + " 2>" + err_file);
   std::ifstream err_stream(err_file);
   std::stringstream err;
   err << err_stream.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err.str()};
+  return {run.exit_code, run.out, err.str()};
 }
 
 class IdentifyFrictionCli : public ::testing::Test {

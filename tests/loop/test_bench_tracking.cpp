@@ -3,7 +3,9 @@
 // torque faster than their rate limit, the JSON carries its contract keys, and the SVG
 // figure is well-formed with a line per preset.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "shell_command.hpp"
 
 #include <array>
 #include <cmath>
@@ -19,20 +21,11 @@ namespace {
 const std::vector<std::string> kPresets = {"operational_space", "cartesian_impedance",
                                            "clipped_cartesian_impedance"};
 
-struct CommandResult {
-  int exit_code;
-  std::string out;  // stdout only
-};
+using test::CommandResult;
 
+// stdout only.
 CommandResult crisp(const std::string& arguments) {
-  const std::string command = std::string(CRISP_BINARY) + " " + arguments + " 2>/dev/null";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (std::size_t got = fread(buffer.data(), 1, buffer.size(), pipe))
-    out.append(buffer.data(), got);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return test::runShell(std::string(CRISP_BINARY) + " " + arguments + " 2>/dev/null");
 }
 
 std::string readFile(const std::string& path) {
