@@ -19,4 +19,5 @@ target_link_libraries(crisp_cli PUBLIC crisp::core crisp::control crisp::presets
 add_executable(crisp src/main.cpp)
 target_link_libraries(crisp PRIVATE crisp_cli)
 set_target_properties(crisp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-target_link_libraries(crisp_cli PUBLIC crisp::identify crisp::can)
+target_link_libraries(crisp_cli PUBLIC crisp::identify crisp::can crisp::teleop)
+target_link_libraries(crisp_cli PUBLIC crisp::dds)

@@ -22,3 +22,48 @@ if(CRISP_CAN_SOURCES)
   target_include_directories(crisp_can PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
   target_link_libraries(crisp_can PUBLIC crisp::backend Threads::Threads PRIVATE yaml-cpp)
 endif()
+
+# Teleoperation: the leader/follower coupling of `crisp teleop` (bridge, feedback law,
+# virtual operator, lockstep of two simulations, recording).
+file(GLOB CRISP_TELEOP_SOURCES CONFIGURE_DEPENDS src/teleop/*.cpp)
+if(CRISP_TELEOP_SOURCES)
+  add_library(crisp_teleop ${CRISP_TELEOP_SOURCES})
+  add_library(crisp::teleop ALIAS crisp_teleop)
+  target_include_directories(crisp_teleop PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  target_link_libraries(crisp_teleop PUBLIC crisp::loop PRIVATE fmt::fmt)
+endif()
+
+# The network bridge of `crisp run --dds` and its client: ROS 2 wire-compatible topics over
+# Cyclone DDS. The message types come from idl/ through idlc at build time (into the build
+# tree: generated code is never committed).
+find_package(CycloneDDS CONFIG QUIET)
+find_program(CRISP_IDLC idlc)  # Debian cyclonedds-tools
+file(GLOB CRISP_DDS_SOURCES CONFIGURE_DEPENDS src/dds/*.cpp)
+if(CycloneDDS_FOUND AND CRISP_IDLC AND CRISP_DDS_SOURCES)
+  set(CRISP_IDL_FILES builtin_interfaces std_msgs geometry_msgs sensor_msgs)
+  set(CRISP_IDL_OUT ${CMAKE_CURRENT_BINARY_DIR}/idl_generated)
+  file(MAKE_DIRECTORY ${CRISP_IDL_OUT})
+  set(CRISP_IDL_SOURCES)
+  set(CRISP_IDL_INPUTS)
+  foreach(idl ${CRISP_IDL_FILES})
+    list(APPEND CRISP_IDL_INPUTS ${CMAKE_CURRENT_SOURCE_DIR}/idl/${idl}.idl)
+  endforeach()
+  foreach(idl ${CRISP_IDL_FILES})
+    add_custom_command(
+      OUTPUT ${CRISP_IDL_OUT}/${idl}.c ${CRISP_IDL_OUT}/${idl}.h
+      COMMAND ${CRISP_IDLC} -I ${CMAKE_CURRENT_SOURCE_DIR}/idl -o ${CRISP_IDL_OUT}
+              ${CMAKE_CURRENT_SOURCE_DIR}/idl/${idl}.idl
+      DEPENDS ${CRISP_IDL_INPUTS}
+      COMMENT "idlc ${idl}.idl")
+    list(APPEND CRISP_IDL_SOURCES ${CRISP_IDL_OUT}/${idl}.c)
+  endforeach()
+  add_library(crisp_dds ${CRISP_DDS_SOURCES} ${CRISP_IDL_SOURCES})
+  add_library(crisp::dds ALIAS crisp_dds)
+  target_include_directories(crisp_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                              $<BUILD_INTERFACE:${CRISP_IDL_OUT}>)
+  target_link_libraries(crisp_dds PUBLIC crisp::loop CycloneDDS::ddsc nlohmann_json::nlohmann_json
+                                  PRIVATE fmt::fmt)
+  set_target_properties(crisp_dds PROPERTIES POSITION_INDEPENDENT_CODE ON)  # for a Python module
+elseif(CRISP_DDS_SOURCES)
+  message(STATUS "crisp: no Cyclone DDS (cyclonedds-dev, cyclonedds-tools): crisp run --dds off")
+endif()

@@ -8,6 +8,7 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
   bench->require_subcommand(1);
   addBenchDynamicsCommand(*bench, exit_code);
   addBenchControllersCommand(*bench, exit_code);
+  addBenchDdsCommand(*bench, exit_code);
 }
 
 }  // namespace crisp::cli

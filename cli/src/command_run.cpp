@@ -23,6 +23,7 @@
 #include "crisp/can/can_error.hpp"
 #include "crisp/can/can_run_options.hpp"
 #include "crisp/control/controller.hpp"
+#include "crisp/dds/robot_bridge.hpp"
 #include "crisp/loop/control_loop.hpp"
 #include "crisp/loop/log_writer.hpp"
 #include "crisp/loop/target_schedule.hpp"
@@ -68,6 +69,8 @@ struct RunOptions {
   unsigned seed = 1;
   bool no_status = false;
   can::CanRunOptions can;  // --backend can
+  bool dds = false;
+  dds::BridgeConfig dds_bridge;  // --dds (crisp-run(1), DDS)
 };
 
 // "0.5" (every kind) or "pose=0.2,joint=0.5,wrench=0.1,stiffness=1" (the kinds named).
@@ -418,6 +421,20 @@ void printSummary(const json& j) {
   }
   if (j.contains("input_error"))
     fmt::print("  input      {}\n", j["input_error"].get<std::string>());
+  if (j.contains("dds")) {
+    for (const auto& [topic, t] : j["dds"]["targets"].items())
+      if (t["received"].get<std::uint64_t>() > 0)
+        fmt::print(
+            "  dds        {}: {} received, {} accepted, {} invalid, {} ignored (publishers)\n",
+            topic, t["received"].get<std::uint64_t>(), t["accepted"].get<std::uint64_t>(),
+            t["invalid"].get<std::uint64_t>(),
+            t["ignored_multiple_publishers"].get<std::uint64_t>());
+    const json& latency = j["dds"]["latency_us"]["to_tick"];
+    if (latency["count"].get<std::uint64_t>() > 0)
+      fmt::print("  dds        target to tick p50 {:.1f} us, p99 {:.1f} us ({} targets)\n",
+                 latency["p50"].get<double>(), latency["p99"].get<double>(),
+                 latency["count"].get<std::uint64_t>());
+  }
   if (!j["log"].is_null())
     fmt::print("  log        {}: {} rows, {} dropped\n", j["log"]["path"].get<std::string>(),
                j["log"]["rows"].get<std::uint64_t>(), j["ring_drops"].get<std::uint64_t>());
@@ -453,6 +470,11 @@ void validateOptions(const RunOptions& o) {
   if (!(o.stop_after_fault >= 0.0)) throw UsageError("--stop-after-fault must be >= 0 s");
   if (!(o.limit_margin >= 0.0)) throw UsageError("--limit-margin must be >= 0 rad");
   if (!(o.payload >= 0.0)) throw UsageError("--payload must be >= 0 kg");
+  try {
+    if (o.dds) dds::validateBridgeConfig(o.dds_bridge);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
 }
 
 int runCommand(const RunOptions& options) {
@@ -528,6 +550,8 @@ int runCommand(const RunOptions& options) {
     targets_name = options.targets;
   } else if (options.targets == "-") {
     targets_name = "stdin";
+  } else if (options.dds) {
+    targets_name = "DDS topics";
   }
   double duration = options.duration;
   if (duration == 0.0 && schedule && options.demo.empty())
@@ -551,6 +575,8 @@ int runCommand(const RunOptions& options) {
   std::unique_ptr<loop::LogWriter> writer;
   if (!options.log.empty())
     writer = std::make_unique<loop::LogWriter>(options.log, n, *loop.logRing());
+  std::unique_ptr<dds::RobotBridge> bridge;  // its endpoints exist before the loop starts
+  if (options.dds) bridge = std::make_unique<dds::RobotBridge>(loop, options.dds_bridge);
 
   // Parameters from stdin: applied to a copy of the preset, validated, then published.
   presets::LoadedPreset live = parameters.preset;
@@ -581,6 +607,7 @@ int runCommand(const RunOptions& options) {
     if (writer) writer->start();
     outcome.realtime = loop.start();
     if (stream) stream->start();
+    if (bridge) bridge->start();
   }
   for (const std::string& problem : outcome.realtime.problems)
     std::cerr << "crisp run: warning: " << problem << "\n";
@@ -601,6 +628,7 @@ int runCommand(const RunOptions& options) {
       if (loop.latestState(record) > 0) printStatusLine(record);
     }
   }
+  if (bridge) bridge->stop();
   loop.join();
   if (stream) stream->stop();
   if (status) fmt::print(stderr, "\n");
@@ -627,6 +655,7 @@ int runCommand(const RunOptions& options) {
   json summary = summaryJson(outcome, loop, model, config.safety.joint_limit_margin);
   if (const can::CanBackend* bus = can::findCanBackend(plant)) summary["can"] = canSummary(*bus);
   if (stats.faulted() && !plant.lastError().empty()) summary["backend_error"] = plant.lastError();
+  if (bridge) summary["dds"] = dds::toJson(bridge->statistics());
   if (options.json) {
     printJson(summary);
   } else {
@@ -722,6 +751,25 @@ void addRunCommand(CLI::App& app, int& exit_code) {
   command->add_option("--can-emulate-joint", c.joint,
                       "CAN emulator: drop, delay, corrupt and silence only this joint");
   command->add_option("--can-emulate-seed", c.seed, "CAN emulator: seed of the random faults");
+  // --dds: the network bridge (crisp-run(1), DDS).
+  dds::BridgeConfig& d = options->dds_bridge;
+  auto* dds_flag = command->add_flag("--dds", options->dds,
+                                     "Targets in and state out on ROS 2 topics over Cyclone DDS");
+  command->add_option("--namespace", d.dds.ns, "DDS: ROS 2 namespace of the topics (default: none)")
+      ->needs(dds_flag);
+  command->add_option("--domain", d.dds.domain, "DDS: domain id (ROS_DOMAIN_ID, default 0)")
+      ->needs(dds_flag);
+  command
+      ->add_option("--dds-interface", d.dds.interface,
+                   "DDS: network interface to use (default: loopback only)")
+      ->needs(dds_flag);
+  command
+      ->add_option("--dds-pose-rate", d.pose_rate_hz,
+                   "DDS: current_pose, current_twist, external_wrench rate (Hz, default 500)")
+      ->needs(dds_flag);
+  command
+      ->add_option("--dds-joint-rate", d.joint_rate_hz, "DDS: joint_states rate (Hz, default 1000)")
+      ->needs(dds_flag);
   command->callback([options, realtime, &exit_code] {
     if (realtime->count() > 0 && options->realtime.empty()) options->realtime = "try";
     exit_code = runCommand(*options);

@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   addIdentifyFrictionCommand(app, exit_code);
   addExciteCommand(app, exit_code);
   addCanCommand(app, exit_code);
+  addTeleopCommand(app, exit_code);
+  addTopicsCommand(app, exit_code);
   app.parse_complete_callback([&] {
     if (!data_dir.empty()) setDataDirectoryOverride(data_dir);
   });

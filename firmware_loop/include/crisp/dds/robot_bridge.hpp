@@ -1,0 +1,51 @@
+#pragma once
+// The network bridge of `crisp run --dds`: a non-real-time thread that feeds the loop's
+// target mailboxes from ROS 2 topics and publishes its state. It never blocks the loop: the
+// mailboxes are lock-free and the state is read from the seqlock.
+//
+//   in:  <ns>/target_pose (PoseStamped), target_joint (JointState), target_wrench
+//        (WrenchStamped), target_stiffness (Float64MultiArray, 6 values)
+//   out: <ns>/current_pose (PoseStamped), current_twist (TwistStamped), external_wrench
+//        (WrenchStamped) at pose_rate_hz; joint_states (JointState) at joint_rate_hz
+//
+// A target topic with more than one matched publisher is ignored while that lasts, so that
+// two clients cannot fight over the arm.
+#include <atomic>
+#include <memory>
+#include <thread>
+
+#include "crisp/dds/bridge_statistics.hpp"
+#include "crisp/dds/dds_config.hpp"
+#include "crisp/loop/control_loop.hpp"
+
+namespace crisp::dds {
+
+struct BridgeConfig {
+  DdsConfig dds;
+  double pose_rate_hz = 500.0;    // current_pose, current_twist, external_wrench; 0: off
+  double joint_rate_hz = 1000.0;  // joint_states; 0: off
+  bool report_to_stderr = true;   // one-publisher rule and invalid messages, as they happen
+};
+
+// Throws std::invalid_argument for rates out of range or a bad DdsConfig.
+void validateBridgeConfig(const BridgeConfig& config);
+
+class RobotBridge {
+ public:
+  // Creates the participant and endpoints (throws std::runtime_error if DDS refuses);
+  // the loop must outlive the bridge.
+  RobotBridge(loop::ControlLoop& loop, const BridgeConfig& config);
+  ~RobotBridge();  // stops
+  RobotBridge(const RobotBridge&) = delete;
+  RobotBridge& operator=(const RobotBridge&) = delete;
+
+  void start();  // after loop.start()
+  void stop();   // before loop.join(); statistics() are final after it
+  const BridgeStatistics& statistics() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace crisp::dds

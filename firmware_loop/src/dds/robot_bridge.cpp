@@ -1,0 +1,411 @@
+#include "crisp/dds/robot_bridge.hpp"
+
+#include <fmt/core.h>
+#include <time.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "crisp/algorithms/algorithms.hpp"
+#include "crisp/dds/endpoint.hpp"
+#include "crisp/dds/participant.hpp"
+#include "crisp/dds/ros_values.hpp"
+#include "crisp/dds/target_validation.hpp"
+#include "crisp/dds/tick_clock.hpp"
+
+namespace crisp::dds {
+namespace {
+
+std::int64_t monotonicNs() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// CLOCK_REALTIME minus CLOCK_MONOTONIC now: maps the loop's clock to the stamps' clock.
+std::int64_t realtimeOffsetNs() noexcept { return stampNanoseconds(stampNow()) - monotonicNs(); }
+
+// A stamp further than this from now is from another clock (or no stamp at all).
+constexpr std::int64_t kUsableStampNs = 10'000'000'000;
+// How often the bridge looks at the loop's state while a latency probe waits for its tick.
+constexpr std::int64_t kProbePollNs = 50'000;
+// Retry interval when a state topic is due but the loop has not ticked since.
+constexpr std::int64_t kStaleRetryNs = 100'000;
+
+// A state topic group's publication schedule: absolute due times on a grid.
+struct StateSchedule {
+  std::int64_t period_ns = 0;  // 0: off
+  std::int64_t next_due_ns = 0;
+  std::int64_t retry_ns = 0;  // earlier than next_due_ns while waiting for a fresh tick
+  std::uint64_t last_tick = 0;
+  bool published_any = false;
+  bool at_loop_rate = false;
+
+  bool enabled() const noexcept { return period_ns > 0; }
+  std::int64_t wakeAt() const noexcept { return retry_ns != 0 ? retry_ns : next_due_ns; }
+};
+
+// A pose target on its way to the loop, to time the first tick that uses it.
+struct LatencyProbe {
+  bool pending = false;
+  std::int64_t stamp_ns = 0;  // CLOCK_REALTIME
+  std::uint64_t first_possible_tick = 0;
+  std::uint64_t last_mismatch_tick = 0;
+  bool seen_mismatch = false;
+  Transform pose;
+};
+
+bool sameTarget(const loop::TickRecord& r, const Transform& pose) {
+  if (r.target_position[0] != pose.translation[0] || r.target_position[1] != pose.translation[1] ||
+      r.target_position[2] != pose.translation[2])
+    return false;
+  const Eigen::Quaterniond q(pose.rotation);
+  const double dot = std::abs(q.x() * r.target_quaternion[0] + q.y() * r.target_quaternion[1] +
+                              q.z() * r.target_quaternion[2] + q.w() * r.target_quaternion[3]);
+  return dot > 1.0 - 1e-9;
+}
+
+}  // namespace
+
+void validateBridgeConfig(const BridgeConfig& config) {
+  validateConfig(config.dds);
+  const auto check = [](double rate, const char* option) {
+    if (!(rate >= 0.0 && rate <= 10000.0))
+      throw std::invalid_argument(
+          fmt::format("{} must be within 0..10000 Hz (0: off), got {}", option, rate));
+  };
+  check(config.pose_rate_hz, "--dds-pose-rate");
+  check(config.joint_rate_hz, "--dds-joint-rate");
+}
+
+struct RobotBridge::Impl {
+  Impl(loop::ControlLoop& l, const BridgeConfig& c)
+      : loop(l),
+        model(l.model()),
+        config(c),
+        data(l.model()),
+        participant(c.dds),
+        target_pose(participant, participant.topic("target_pose")),
+        target_joint(participant, participant.topic("target_joint")),
+        target_wrench(participant, participant.topic("target_wrench")),
+        target_stiffness(participant, participant.topic("target_stiffness")),
+        current_pose(participant, participant.topic("current_pose")),
+        current_twist(participant, participant.topic("current_twist")),
+        external_wrench(participant, participant.topic("external_wrench")),
+        joint_states(participant, participant.topic("joint_states")),
+        tick_clock(l.period()) {
+    for (const char* name : {"target_pose", "target_joint", "target_wrench", "target_stiffness"})
+      statistics.targets.push_back({participant.topic(name)});
+    for (const char* name : {"current_pose", "current_twist", "external_wrench"})
+      statistics.states.push_back({participant.topic(name), c.pose_rate_hz});
+    statistics.states.push_back({participant.topic("joint_states"), c.joint_rate_hz});
+    const double loop_rate = 1.0 / l.period();
+    pose_schedule.period_ns =
+        c.pose_rate_hz > 0 ? static_cast<std::int64_t>(1e9 / c.pose_rate_hz) : 0;
+    pose_schedule.at_loop_rate = c.pose_rate_hz >= loop_rate * 0.999;
+    joint_schedule.period_ns =
+        c.joint_rate_hz > 0 ? static_cast<std::int64_t>(1e9 / c.joint_rate_hz) : 0;
+    joint_schedule.at_loop_rate = c.joint_rate_hz >= loop_rate * 0.999;
+    for (const Joint& j : model.joints) joint_value.name.push_back(j.name);
+    joint_value.position.resize(model.dof());
+    joint_value.velocity.resize(model.dof());
+    joint_value.effort.resize(model.dof());
+
+    waitset = dds_create_waitset(participant.entity());
+    wake = dds_create_guardcondition(participant.entity());
+    if (waitset < 0 || wake < 0) throw std::runtime_error("DDS waitset: " + ddsError(waitset));
+    dds_waitset_attach(waitset, wake, 0);
+    for (dds_entity_t reader : {target_pose.entity(), target_joint.entity(), target_wrench.entity(),
+                                target_stiffness.entity()}) {
+      dds_set_status_mask(reader, DDS_DATA_AVAILABLE_STATUS);
+      dds_waitset_attach(waitset, reader, reader);
+    }
+  }
+
+  ~Impl() {
+    dds_delete(waitset);
+    dds_delete(wake);
+  }
+
+  void run() noexcept;
+  // The one-publisher rule, then validation; returns true if the message may go on.
+  bool admit(int topic, int publishers, InvalidReason reason);
+  void takeTargets();
+  void observeState();
+  void publishDue(std::int64_t now);
+  void publishPoseGroup(const loop::TickRecord& r);
+  void publishJointStates(const loop::TickRecord& r);
+  void countPublication(int state_index, bool ok, bool matched);
+
+  loop::ControlLoop& loop;
+  const Model& model;
+  BridgeConfig config;
+  Data data;
+  Participant participant;
+  Reader<PoseStampedMsg> target_pose;
+  Reader<JointStateMsg> target_joint;
+  Reader<WrenchStampedMsg> target_wrench;
+  Reader<Float64MultiArrayMsg> target_stiffness;
+  Writer<PoseStampedMsg> current_pose;
+  Writer<TwistStampedMsg> current_twist;
+  Writer<WrenchStampedMsg> external_wrench;
+  Writer<JointStateMsg> joint_states;
+  dds_entity_t waitset = 0;
+  dds_entity_t wake = 0;
+
+  TickClock tick_clock;
+  loop::TickRecord record;
+  std::uint64_t records_seen = 0;  // latestState()'s count at the last look
+  std::uint64_t observed_tick = 0;
+  LatencyProbe probe;
+  StateSchedule pose_schedule, joint_schedule;
+  JointStateValue joint_value;
+  std::array<bool, 4> rule_reported{};
+  std::array<std::array<bool, kInvalidReasons>, 4> invalid_reported{};
+  BridgeStatistics statistics;
+
+  std::thread thread;
+  std::atomic<bool> stop_requested{false};
+};
+
+bool RobotBridge::Impl::admit(int topic, int publishers, InvalidReason reason) {
+  TargetTopicStatistics& s = statistics.targets[topic];
+  ++s.received;
+  s.max_publishers = std::max(s.max_publishers, publishers);
+  if (publishers > 1) {
+    ++s.ignored_multiple_publishers;
+    if (config.report_to_stderr && !rule_reported[topic])
+      fmt::print(stderr,
+                 "crisp run: dds: {} has {} publishers: its targets are ignored while more than "
+                 "one publishes\n",
+                 s.topic, publishers);
+    rule_reported[topic] = true;
+    return false;
+  }
+  if (rule_reported[topic] && config.report_to_stderr)
+    fmt::print(stderr, "crisp run: dds: {} has one publisher again: its targets are accepted\n",
+               s.topic);
+  rule_reported[topic] = false;
+  if (reason != InvalidReason::kNone) {
+    ++s.invalid[static_cast<int>(reason)];
+    bool& reported = invalid_reported[topic][static_cast<int>(reason)];
+    if (config.report_to_stderr && !reported)
+      fmt::print(stderr,
+                 "crisp run: dds: {}: invalid message ({}) ignored; further ones are counted in "
+                 "the summary\n",
+                 s.topic, invalidReasonName(reason));
+    reported = true;
+    return false;
+  }
+  ++s.accepted;
+  return true;
+}
+
+void RobotBridge::Impl::takeTargets() {
+  int publishers = target_pose.matchedWriters();
+  target_pose.takeEach([&](const PoseStampedMsg& message) {
+    const PoseValue value = toValue(message);
+    Transform pose;
+    if (!admit(0, publishers, poseTarget(value, pose))) return;
+    const std::int64_t taken = stampNanoseconds(stampNow());
+    const std::uint64_t ticks_before = loop.ticks();
+    loop.publishPose(pose);
+    if (probe.pending) ++statistics.latency_unmeasured;  // superseded
+    probe.pending = false;
+    const std::int64_t stamp = stampNanoseconds(value.stamp);
+    if (std::llabs(taken - stamp) > kUsableStampNs) {
+      ++statistics.latency_unmeasured;
+      return;
+    }
+    statistics.transport_latency.record(std::max<std::int64_t>(0, taken - stamp));
+    probe = {true, stamp, ticks_before, 0, false, pose};
+  });
+  publishers = target_joint.matchedWriters();
+  target_joint.takeEach([&](const JointStateMsg& message) {
+    loop::JointTarget target;
+    if (admit(1, publishers, jointTarget(toValue(message), model, target)))
+      loop.publishJoint(target);
+  });
+  publishers = target_wrench.matchedWriters();
+  target_wrench.takeEach([&](const WrenchStampedMsg& message) {
+    Vector6 wrench;
+    if (admit(2, publishers, wrenchTarget(toValue(message), wrench))) loop.publishWrench(wrench);
+  });
+  publishers = target_stiffness.matchedWriters();
+  target_stiffness.takeEach([&](const Float64MultiArrayMsg& message) {
+    Vector6 stiffness;
+    if (admit(3, publishers, stiffnessTarget(toValue(message), stiffness)))
+      loop.publishStiffness(stiffness);
+  });
+}
+
+void RobotBridge::Impl::observeState() {
+  const std::uint64_t count = loop.latestState(record);
+  const std::int64_t now = monotonicNs();
+  if (count == 0 || count == records_seen) return;
+  records_seen = count;
+  tick_clock.observe(record.tick, record.wakeup_latency_us, record.compute_us, now);
+  if (probe.pending && record.tick >= probe.first_possible_tick) {
+    if (!sameTarget(record, probe.pose)) {
+      probe.last_mismatch_tick = record.tick;
+      probe.seen_mismatch = true;
+    } else {
+      // Seen the tick before it without the target: this is the first tick that used it.
+      // Otherwise the first possible one, at its deadline (a lower bound).
+      const bool exact = record.tick == probe.first_possible_tick ||
+                         (probe.seen_mismatch && probe.last_mismatch_tick + 1 == record.tick);
+      const std::uint64_t first = exact
+                                      ? record.tick
+                                      : std::max(probe.first_possible_tick,
+                                                 probe.seen_mismatch ? probe.last_mismatch_tick + 1
+                                                                     : probe.first_possible_tick);
+      const std::int64_t woke =
+          tick_clock.wakeTime(first, exact ? record.wakeup_latency_us : 0.0) + realtimeOffsetNs();
+      statistics.to_tick_latency.record(std::max<std::int64_t>(0, woke - probe.stamp_ns));
+      probe.pending = false;
+    }
+  }
+  observed_tick = record.tick;
+}
+
+void RobotBridge::Impl::countPublication(int state_index, bool ok, bool matched) {
+  StateTopicStatistics& s = statistics.states[state_index];
+  if (!ok) {
+    ++s.write_failures;
+    return;
+  }
+  ++s.published;
+  if (matched) ++s.published_while_matched;
+}
+
+void RobotBridge::Impl::publishPoseGroup(const loop::TickRecord& r) {
+  const int n = r.dof;
+  const Stamp stamp = stampNow();
+  PoseValue pose{stamp,
+                 model.base_frame,
+                 {r.ee_position[0], r.ee_position[1], r.ee_position[2]},
+                 {r.ee_quaternion[0], r.ee_quaternion[1], r.ee_quaternion[2], r.ee_quaternion[3]}};
+  countPublication(0, write(current_pose, pose), current_pose.matchedReaders() > 0);
+
+  const VectorX q = Eigen::Map<const Eigen::VectorXd>(r.q, n);
+  const VectorX qd = Eigen::Map<const Eigen::VectorXd>(r.qd, n);
+  const Matrix6X& jacobian =
+      frameJacobian(model, data, q, model.end_effector, ReferenceFrame::kLocalWorldAligned);
+  const Vector6 twist = jacobian * qd;
+  TwistValue twist_value{
+      stamp, model.base_frame, {twist[0], twist[1], twist[2]}, {twist[3], twist[4], twist[5]}};
+  countPublication(1, write(current_twist, twist_value), current_twist.matchedReaders() > 0);
+
+  // The wrench that explains the measured torque beyond the commanded one: damped least
+  // squares of J^T F = tau - tau_cmd (zero where the plant measures what was commanded).
+  VectorX tau_ext(n);
+  for (int i = 0; i < n; ++i) tau_ext[i] = r.tau[i] - r.tau_cmd[i];
+  const Eigen::Matrix<double, 6, 6> jjt =
+      jacobian * jacobian.transpose() + 1e-4 * Eigen::Matrix<double, 6, 6>::Identity();
+  const Vector6 wrench = jjt.ldlt().solve(jacobian * tau_ext);
+  WrenchValue wrench_value{stamp,
+                           model.base_frame,
+                           {wrench[0], wrench[1], wrench[2]},
+                           {wrench[3], wrench[4], wrench[5]}};
+  countPublication(2, write(external_wrench, wrench_value), external_wrench.matchedReaders() > 0);
+}
+
+void RobotBridge::Impl::publishJointStates(const loop::TickRecord& r) {
+  joint_value.stamp = stampNow();
+  for (int i = 0; i < r.dof; ++i) {
+    joint_value.position[i] = r.q[i];
+    joint_value.velocity[i] = r.qd[i];
+    joint_value.effort[i] = r.tau[i];
+  }
+  countPublication(3, write(joint_states, joint_value), joint_states.matchedReaders() > 0);
+}
+
+void RobotBridge::Impl::publishDue(std::int64_t now) {
+  const auto serve = [&](StateSchedule& s, auto&& publish, auto&& count_skipped) {
+    if (!s.enabled() || now < s.wakeAt()) return;
+    const bool fresh = records_seen > 0 && (!s.published_any || record.tick != s.last_tick);
+    // Due but the loop has not ticked since the last message: wait a little for the tick
+    // rather than repeat a state (up to half a period, then give the slot up).
+    if (!fresh && records_seen > 0 && now < s.next_due_ns + s.period_ns / 2) {
+      s.retry_ns = now + kStaleRetryNs;
+      return;
+    }
+    if (fresh) {
+      if (s.at_loop_rate && s.published_any && record.tick > s.last_tick + 1)
+        count_skipped(record.tick - s.last_tick - 1);
+      publish(record);
+      s.last_tick = record.tick;
+      s.published_any = true;
+    }
+    s.retry_ns = 0;
+    s.next_due_ns += s.period_ns;
+    if (s.next_due_ns <= now) s.next_due_ns = now + s.period_ns;  // behind: no burst
+  };
+  serve(
+      pose_schedule, [&](const loop::TickRecord& r) { publishPoseGroup(r); },
+      [&](std::uint64_t gap) {
+        for (int i = 0; i < 3; ++i) statistics.states[i].ticks_skipped += gap;
+      });
+  serve(
+      joint_schedule, [&](const loop::TickRecord& r) { publishJointStates(r); },
+      [&](std::uint64_t gap) { statistics.states[3].ticks_skipped += gap; });
+}
+
+void RobotBridge::Impl::run() noexcept {
+  const std::int64_t start = monotonicNs();
+  // Half a loop period after the grid, so that each due time finds a fresh tick.
+  pose_schedule.next_due_ns = start + pose_schedule.period_ns;
+  joint_schedule.next_due_ns = start + joint_schedule.period_ns;
+  bool aligned = false;
+  while (!stop_requested.load(std::memory_order_acquire)) {
+    takeTargets();
+    observeState();
+    if (!aligned && tick_clock.calibrated() && records_seen > 1) {
+      // Put the due grid half a loop period after the loop's ticks.
+      const std::int64_t loop_period = static_cast<std::int64_t>(loop.period() * 1e9);
+      const std::int64_t phase = tick_clock.wakeTime(record.tick + 1, 0.0) + loop_period / 2;
+      for (StateSchedule* s : {&pose_schedule, &joint_schedule})
+        if (s->enabled()) s->next_due_ns = phase;
+      aligned = true;
+    }
+    const std::int64_t now = monotonicNs();
+    publishDue(now);
+    std::int64_t wake_at = now + 100'000'000;
+    for (const StateSchedule* s : {&pose_schedule, &joint_schedule})
+      if (s->enabled()) wake_at = std::min(wake_at, s->wakeAt());
+    if (probe.pending) wake_at = std::min(wake_at, now + kProbePollNs);
+    const std::int64_t timeout = std::max<std::int64_t>(0, wake_at - monotonicNs());
+    if (timeout > 0) dds_waitset_wait(waitset, nullptr, 0, timeout);
+  }
+  if (probe.pending) ++statistics.latency_unmeasured;
+}
+
+RobotBridge::RobotBridge(loop::ControlLoop& loop, const BridgeConfig& config) {
+  validateBridgeConfig(config);
+  impl_ = std::make_unique<Impl>(loop, config);
+}
+
+RobotBridge::~RobotBridge() { stop(); }
+
+void RobotBridge::start() {
+  if (impl_->thread.joinable()) return;
+  impl_->stop_requested.store(false);
+  impl_->thread = std::thread([impl = impl_.get()] {
+    pthread_setname_np(pthread_self(), "crisp-dds");
+    impl->run();
+  });
+}
+
+void RobotBridge::stop() {
+  if (!impl_ || !impl_->thread.joinable()) return;
+  impl_->stop_requested.store(true, std::memory_order_release);
+  dds_set_guardcondition(impl_->wake, true);
+  impl_->thread.join();
+}
+
+const BridgeStatistics& RobotBridge::statistics() const noexcept { return impl_->statistics; }
+
+}  // namespace crisp::dds

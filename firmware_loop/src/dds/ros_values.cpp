@@ -1,0 +1,135 @@
+#include "crisp/dds/ros_values.hpp"
+
+#include <time.h>
+
+namespace crisp::dds {
+namespace {
+
+Stamp toStamp(const builtin_interfaces_msg_dds__Time_& time) { return {time.sec, time.nanosec}; }
+
+void fillHeader(std_msgs_msg_dds__Header_& header, const Stamp& stamp,
+                const std::string& frame_id) {
+  header.stamp.sec = stamp.sec;
+  header.stamp.nanosec = stamp.nanosec;
+  header.frame_id = const_cast<char*>(frame_id.c_str());  // read only by dds_write
+}
+
+std::string frameOf(const std_msgs_msg_dds__Header_& header) {
+  return header.frame_id != nullptr ? std::string(header.frame_id) : std::string();
+}
+
+std::vector<double> toVector(const dds_sequence_double& sequence) {
+  if (sequence._buffer == nullptr) return {};
+  return std::vector<double>(sequence._buffer, sequence._buffer + sequence._length);
+}
+
+dds_sequence_double viewOf(const std::vector<double>& values) {
+  dds_sequence_double sequence{};
+  sequence._maximum = sequence._length = static_cast<std::uint32_t>(values.size());
+  sequence._buffer = const_cast<double*>(values.data());
+  sequence._release = false;
+  return sequence;
+}
+
+}  // namespace
+
+Stamp stampFromNanoseconds(std::int64_t ns) noexcept {
+  return {static_cast<std::int32_t>(ns / 1'000'000'000),
+          static_cast<std::uint32_t>(ns % 1'000'000'000)};
+}
+
+Stamp stampNow() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return {static_cast<std::int32_t>(ts.tv_sec), static_cast<std::uint32_t>(ts.tv_nsec)};
+}
+
+std::int64_t stampNanoseconds(const Stamp& stamp) noexcept {
+  return static_cast<std::int64_t>(stamp.sec) * 1'000'000'000 + stamp.nanosec;
+}
+
+PoseValue toValue(const PoseStampedMsg& m) {
+  const auto& p = m.pose.position;
+  const auto& q = m.pose.orientation;
+  return {toStamp(m.header.stamp), frameOf(m.header), {p.x, p.y, p.z}, {q.x, q.y, q.z, q.w}};
+}
+
+TwistValue toValue(const TwistStampedMsg& m) {
+  const auto& l = m.twist.linear;
+  const auto& a = m.twist.angular;
+  return {toStamp(m.header.stamp), frameOf(m.header), {l.x, l.y, l.z}, {a.x, a.y, a.z}};
+}
+
+WrenchValue toValue(const WrenchStampedMsg& m) {
+  const auto& f = m.wrench.force;
+  const auto& t = m.wrench.torque;
+  return {toStamp(m.header.stamp), frameOf(m.header), {f.x, f.y, f.z}, {t.x, t.y, t.z}};
+}
+
+JointStateValue toValue(const JointStateMsg& m) {
+  JointStateValue value;
+  value.stamp = toStamp(m.header.stamp);
+  for (std::uint32_t i = 0; m.name._buffer != nullptr && i < m.name._length; ++i)
+    value.name.emplace_back(m.name._buffer[i] != nullptr ? m.name._buffer[i] : "");
+  value.position = toVector(m.position);
+  value.velocity = toVector(m.velocity);
+  value.effort = toVector(m.effort);
+  return value;
+}
+
+ArrayValue toValue(const Float64MultiArrayMsg& m) { return {toVector(m.data)}; }
+
+bool write(Writer<PoseStampedMsg>& writer, const PoseValue& v) {
+  PoseStampedMsg m{};
+  fillHeader(m.header, v.stamp, v.frame_id);
+  m.pose.position = {v.position[0], v.position[1], v.position[2]};
+  m.pose.orientation = {v.quaternion[0], v.quaternion[1], v.quaternion[2], v.quaternion[3]};
+  return writer.write(m);
+}
+
+bool write(Writer<TwistStampedMsg>& writer, const TwistValue& v) {
+  TwistStampedMsg m{};
+  fillHeader(m.header, v.stamp, v.frame_id);
+  m.twist.linear = {v.linear[0], v.linear[1], v.linear[2]};
+  m.twist.angular = {v.angular[0], v.angular[1], v.angular[2]};
+  return writer.write(m);
+}
+
+bool write(Writer<WrenchStampedMsg>& writer, const WrenchValue& v) {
+  WrenchStampedMsg m{};
+  fillHeader(m.header, v.stamp, v.frame_id);
+  m.wrench.force = {v.force[0], v.force[1], v.force[2]};
+  m.wrench.torque = {v.torque[0], v.torque[1], v.torque[2]};
+  return writer.write(m);
+}
+
+bool write(Writer<JointStateMsg>& writer, const JointStateValue& v) {
+  static const std::string kNoFrame;
+  JointStateMsg m{};
+  fillHeader(m.header, v.stamp, kNoFrame);
+  std::vector<char*> names;
+  names.reserve(v.name.size());
+  for (const std::string& n : v.name) names.push_back(const_cast<char*>(n.c_str()));
+  m.name._maximum = m.name._length = static_cast<std::uint32_t>(names.size());
+  m.name._buffer = names.data();
+  m.name._release = false;
+  m.position = viewOf(v.position);
+  m.velocity = viewOf(v.velocity);
+  m.effort = viewOf(v.effort);
+  return writer.write(m);
+}
+
+bool write(Writer<Float64MultiArrayMsg>& writer, const ArrayValue& v) {
+  static char kLabel[] = "";
+  std_msgs_msg_dds__MultiArrayDimension_ dimension{
+      kLabel, static_cast<std::uint32_t>(v.data.size()), static_cast<std::uint32_t>(v.data.size())};
+  Float64MultiArrayMsg m{};
+  m.layout.dim._maximum = m.layout.dim._length = 1;
+  m.layout.dim._buffer = &dimension;
+  m.layout.dim._release = false;
+  m.layout.data_offset = 0;
+  m.data = viewOf(v.data);
+  return writer.write(m);
+}
+
+}  // namespace crisp::dds

@@ -1,0 +1,114 @@
+// What the bridge lets through to the loop's mailboxes, and the conversions to and from the
+// wire types.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "crisp/dds/ros_values.hpp"
+#include "crisp/dds/target_validation.hpp"
+#include "crisp/dds/tick_clock.hpp"
+#include "crisp/model/model.hpp"
+
+namespace crisp::dds {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+Model threeJoints() {
+  Model model;
+  for (const char* name : {"a", "b", "c"}) {
+    Joint joint;
+    joint.name = name;
+    model.joints.push_back(joint);
+  }
+  return model;
+}
+
+TEST(DdsValidation, PoseFiniteAndNormalized) {
+  Transform pose;
+  PoseValue value;
+  value.position = {0.3, 0.1, 0.5};
+  value.quaternion = {0.0, 0.0, 0.0, 1.02};  // slightly off: normalized
+  EXPECT_EQ(poseTarget(value, pose), InvalidReason::kNone);
+  EXPECT_NEAR((pose.rotation - Matrix3d::Identity()).norm(), 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(pose.translation.x(), 0.3);
+  value.quaternion = {0.0, 0.0, 0.0, 0.0};
+  EXPECT_EQ(poseTarget(value, pose), InvalidReason::kBadQuaternion);
+  value.quaternion = {0.0, 0.0, 0.0, 1.0};
+  value.position[2] = kNaN;
+  EXPECT_EQ(poseTarget(value, pose), InvalidReason::kNotFinite);
+}
+
+TEST(DdsValidation, JointsByNameOrOrder) {
+  const Model model = threeJoints();
+  loop::JointTarget target;
+  JointStateValue value;
+  value.position = {1.0, 2.0, 3.0};
+  EXPECT_EQ(jointTarget(value, model, target), InvalidReason::kNone);
+  EXPECT_DOUBLE_EQ(target.q[2], 3.0);
+  EXPECT_EQ(target.qd.size(), 0);
+  value.name = {"c", "a", "b"};
+  EXPECT_EQ(jointTarget(value, model, target), InvalidReason::kNone);
+  EXPECT_DOUBLE_EQ(target.q[0], 2.0);  // a
+  EXPECT_DOUBLE_EQ(target.q[2], 1.0);  // c
+  value.name = {"c", "a", "x"};
+  EXPECT_EQ(jointTarget(value, model, target), InvalidReason::kUnknownJoint);
+  value.name = {"c", "a", "a"};
+  EXPECT_EQ(jointTarget(value, model, target), InvalidReason::kUnknownJoint);
+  value.name = {};
+  value.position = {1.0, 2.0};
+  EXPECT_EQ(jointTarget(value, model, target), InvalidReason::kWrongSize);
+  value.position = {1.0, kNaN, 3.0};
+  EXPECT_EQ(jointTarget(value, model, target), InvalidReason::kNotFinite);
+  value.position = {1.0, 2.0, 3.0};
+  value.velocity = {0.0};
+  EXPECT_EQ(jointTarget(value, model, target), InvalidReason::kWrongSize);
+}
+
+TEST(DdsValidation, WrenchAndStiffness) {
+  Vector6 out;
+  WrenchValue wrench;
+  wrench.force = {1, 2, 3};
+  EXPECT_EQ(wrenchTarget(wrench, out), InvalidReason::kNone);
+  EXPECT_DOUBLE_EQ(out[2], 3.0);
+  wrench.torque[1] = kNaN;
+  EXPECT_EQ(wrenchTarget(wrench, out), InvalidReason::kNotFinite);
+  EXPECT_EQ(stiffnessTarget({{400, 400, 400, 30, 30, 30}}, out), InvalidReason::kNone);
+  EXPECT_EQ(stiffnessTarget({{400, 400, 400, 30, 30}}, out), InvalidReason::kWrongSize);
+  EXPECT_EQ(stiffnessTarget({{400, 400, -1, 30, 30, 30}}, out), InvalidReason::kNegativeStiffness);
+  EXPECT_EQ(stiffnessTarget({{400, 400, kNaN, 30, 30, 30}}, out), InvalidReason::kNotFinite);
+}
+
+TEST(DdsValues, JointStateRoundTripThroughTheCType) {
+  // What write() puts in the C type is what toValue() reads back.
+  JointStateMsg message{};
+  char a[] = "a";
+  char b[] = "b";
+  char* names[] = {a, b};
+  double position[] = {0.5, -0.5};
+  message.name = {2, 2, names, false};
+  message.position = {2, 2, position, false};
+  message.header.stamp = {12, 345};
+  const JointStateValue value = toValue(message);
+  ASSERT_EQ(value.name.size(), 2u);
+  EXPECT_EQ(value.name[1], "b");
+  EXPECT_DOUBLE_EQ(value.position[1], -0.5);
+  EXPECT_TRUE(value.velocity.empty());
+  EXPECT_EQ(stampNanoseconds(value.stamp), 12'000'000'345);
+  EXPECT_EQ(stampNanoseconds(stampFromNanoseconds(12'000'000'345)), 12'000'000'345);
+}
+
+TEST(DdsTickClock, FindsTheGridAndFollowsItsShifts) {
+  TickClock clock(0.001);
+  // Tick k woke at 1'000'000 + k ms + 20 us, computed 30 us, seen 10..200 us after.
+  clock.observe(0, 20.0, 30.0, 1'000'000 + 50'000 + 200'000);
+  clock.observe(1, 20.0, 30.0, 2'000'000 + 50'000 + 10'000);
+  EXPECT_EQ(clock.wakeTime(5, 20.0), 1'000'000 + 5'000'000 + 20'000 + 10'000);
+  // The loop skipped two deadlines: tick 2 woke 3 ms later than the grid said.
+  clock.observe(2, 20.0, 30.0, 6'000'000 + 50'000 + 10'000);
+  EXPECT_EQ(clock.wakeTime(2, 20.0), 6'000'000 + 20'000 + 10'000);
+}
+
+}  // namespace
+}  // namespace crisp::dds

@@ -1,0 +1,126 @@
+// The parts of the teleop coupling, in process: the leader-to-follower pose map, the virtual
+// operator's hand, and the lockstep of two free-running loops.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+#include "crisp/algorithms/lie.hpp"
+#include "crisp/teleop/lockstep.hpp"
+#include "crisp/teleop/pose_mapping.hpp"
+#include "crisp/teleop/virtual_operator.hpp"
+
+namespace crisp::teleop {
+namespace {
+
+Transform pose(const Vector3d& position, const Vector3d& rotation_vector) {
+  Transform t;
+  t.translation = position;
+  t.rotation = so3Exp(rotation_vector);
+  return t;
+}
+
+TEST(PoseMapping, StartMapsToStartAndMotionIsScaledAndBoxed) {
+  const Transform leader_start = pose({0.3, 0.0, 0.5}, {0.1, 0.2, 0.0});
+  const Transform follower_start = pose({0.5, 0.1, 0.4}, {3.0, 0.0, 0.0});
+  PoseMappingConfig config;
+  config.scale = 0.5;
+  config.box_half_size = {1.0, 1.0, 0.02};
+  const PoseMapping mapping(config, leader_start, follower_start);
+
+  const Transform same = mapping.followerTarget(leader_start);
+  EXPECT_LT((same.translation - follower_start.translation).norm(), 1e-12);
+  EXPECT_LT(so3Log(same.rotation * follower_start.rotation.transpose()).norm(), 1e-12);
+
+  // 10 cm along x at half scale: 5 cm; 10 cm down: boxed to 2 cm.
+  Transform moved = leader_start;
+  moved.translation += Vector3d(0.1, 0.0, -0.1);
+  const Transform target = mapping.followerTarget(moved);
+  EXPECT_NEAR(target.translation.x() - follower_start.translation.x(), 0.05, 1e-12);
+  EXPECT_NEAR(target.translation.z() - follower_start.translation.z(), -0.02, 1e-12);
+
+  // A rotation of the leader about base z turns the follower about base z by the same angle.
+  Transform turned = leader_start;
+  turned.rotation = so3Exp(Vector3d(0, 0, 0.3)) * leader_start.rotation;
+  const Transform turned_target = mapping.followerTarget(turned);
+  const Vector3d relative = so3Log(turned_target.rotation * follower_start.rotation.transpose());
+  EXPECT_LT((relative - Vector3d(0, 0, 0.3)).norm(), 1e-12);
+}
+
+TEST(VirtualOperator, PathsStartAtTheStartAndTheHandPullsTowardThePath) {
+  const Transform start = pose({0.3, 0.0, 0.5}, {0, 0, 0});
+  for (const char* name : {"line", "circle", "pick-place", "press"}) {
+    OperatorConfig config;
+    config.path = parseOperatorPath(name);
+    EXPECT_STREQ(operatorPathName(config.path), name);
+    VirtualOperator op(config, start);
+    EXPECT_LT((op.handPosition(0.0) - start.translation).norm(), 1e-12) << name;
+    // The path leaves the start: somewhere in the first two periods it is > 5 cm away.
+    double furthest = 0.0;
+    for (double t = 0; t < 8.0; t += 0.01)
+      furthest = std::fmax(furthest, (op.handPosition(t) - start.translation).norm());
+    EXPECT_GT(furthest, 0.05) << name;
+    // At rest at the start pose the wrench is the spring toward the hand: k (p_hand - p).
+    VirtualOperator fresh(config, start);
+    const double t = 2.0;
+    const Vector6 w = fresh.wrench(t, start, 0.0);
+    const Vector3d expected = config.stiffness * (fresh.handPosition(t) - start.translation);
+    EXPECT_LT((w.head<3>() - expected).norm(), 1e-9) << name;
+    EXPECT_LT(w.tail<3>().norm(), 1e-12) << name;  // orientation held: no twist, no torque
+  }
+  EXPECT_THROW(parseOperatorPath("zigzag"), std::invalid_argument);
+}
+
+TEST(VirtualOperator, PressGoesTheDepthAlongTheDirectionAndHolds) {
+  const Transform start = pose({0.3, 0.0, 0.5}, {0, 0, 0});
+  OperatorConfig config;
+  config.path = OperatorPath::kPress;
+  config.press_depth = 0.15;
+  const VirtualOperator op(config, start);
+  EXPECT_LT((op.handPosition(3.0) - (start.translation - Vector3d(0, 0, 0.15))).norm(), 1e-12);
+  EXPECT_LT((op.handPosition(9.0) - op.handPosition(3.0)).norm(), 1e-12);
+}
+
+TEST(VirtualOperator, DampingOpposesVelocity) {
+  const Transform start = pose({0.3, 0.0, 0.5}, {0, 0, 0});
+  OperatorConfig config;
+  config.path = OperatorPath::kPress;
+  config.stiffness = 0.0;
+  config.damping = 10.0;
+  VirtualOperator op(config, start);
+  op.wrench(0.0, start, 0.0);
+  Transform moved = start;
+  moved.translation.x() += 0.001;  // 1 m/s along x over 1 ms
+  const Vector6 w = op.wrench(0.001, moved, 0.001);
+  EXPECT_NEAR(w[0], -10.0, 1e-9);
+}
+
+TEST(Lockstep, NeitherParticipantGetsMoreThanOneTickAheadAndLeavingReleases) {
+  Lockstep lockstep;
+  std::atomic<int> ticks[2] = {0, 0};
+  std::atomic<int> worst_lead{0};
+  const int kTicks = 2000;
+  auto participant = [&](int me, int count) {
+    for (int k = 0; k < count; ++k) {
+      // While both are present (the second leaves after kTicks / 2).
+      const int lead = k < kTicks / 2 ? ticks[me].load() - ticks[1 - me].load() : 0;
+      int seen = worst_lead.load();
+      while (lead > seen && !worst_lead.compare_exchange_weak(seen, lead)) {
+      }
+      ticks[me].fetch_add(1);
+      lockstep.arrive(me);
+    }
+    lockstep.leave(me);
+  };
+  // The second participant stops early; the first must still finish.
+  std::thread a(participant, 0, kTicks);
+  std::thread b(participant, 1, kTicks / 2);
+  a.join();
+  b.join();
+  EXPECT_EQ(ticks[0].load(), kTicks);
+  EXPECT_LE(worst_lead.load(), 1);
+}
+
+}  // namespace
+}  // namespace crisp::teleop
