@@ -8,6 +8,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Position-independent everywhere: the Python module links the same static libraries.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(CRISP_WERROR "Treat warnings as errors" OFF)
 option(CRISP_NATIVE "Optimise for this machine's CPU (-march=native); off for portable packages" ON)
