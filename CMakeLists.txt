@@ -48,5 +48,100 @@ add_subdirectory(firmware_loop)
 add_subdirectory(identify)
 add_subdirectory(cli)
 
+# ---- Install: the crisp binary, the libraries for users' own programs, data, man pages ----
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(CRISP_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/crisp)
+set(CRISP_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/crisp)
+set(CRISP_EXPORTED_LIBRARIES)
+foreach(library core control presets backend sim loop identify can teleop dds record)
+  if(TARGET crisp_${library})
+    set_target_properties(crisp_${library} PROPERTIES EXPORT_NAME ${library})
+    list(APPEND CRISP_EXPORTED_LIBRARIES crisp_${library})
+  endif()
+endforeach()
+set(CRISP_INSTALL_WITH_DDS OFF)
+if(TARGET crisp_dds)
+  set(CRISP_INSTALL_WITH_DDS ON)
+endif()
+set(CRISP_INSTALL_WITH_HDF5 OFF)
+if(TARGET crisp_record)
+  set(CRISP_INSTALL_WITH_HDF5 ON)
+endif()
+install(TARGETS crisp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(TARGETS ${CRISP_EXPORTED_LIBRARIES} EXPORT crispTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+foreach(headers libcrisp/include sim/include firmware_loop/include identify/include)
+  install(DIRECTORY ${headers}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT development)
+endforeach()
+if(TARGET crisp_dds)
+  install(DIRECTORY ${CMAKE_BINARY_DIR}/firmware_loop/idl_generated/
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/crisp/dds/generated COMPONENT development
+          FILES_MATCHING PATTERN "*.h")
+  target_include_directories(crisp_dds PUBLIC
+                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/crisp/dds/generated>)
+endif()
+install(EXPORT crispTargets NAMESPACE crisp:: DESTINATION ${CRISP_INSTALL_CMAKEDIR}
+        COMPONENT development)
+configure_package_config_file(libcrisp/cmake/crispConfig.cmake.in
+                              ${CMAKE_BINARY_DIR}/crispConfig.cmake
+                              INSTALL_DESTINATION ${CRISP_INSTALL_CMAKEDIR}
+                              PATH_VARS CRISP_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/crispConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/crispConfig.cmake ${CMAKE_BINARY_DIR}/crispConfigVersion.cmake
+        DESTINATION ${CRISP_INSTALL_CMAKEDIR} COMPONENT development)
+set(CRISP_PC_CFLAGS "")
+if(CRISP_NATIVE)
+  set(CRISP_PC_CFLAGS "-march=native")  # as the libraries were compiled (Eigen alignment)
+endif()
+file(RELATIVE_PATH CRISP_PC_PREFIX_FROM_PCFILEDIR
+     ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+configure_file(libcrisp/cmake/crisp.pc.in ${CMAKE_BINARY_DIR}/crisp.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/crisp.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig
+        COMPONENT development)
+install(DIRECTORY datasets/robots DESTINATION ${CRISP_INSTALL_DATADIR} COMPONENT runtime)
+install(DIRECTORY man/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT runtime
+        FILES_MATCHING PATTERN "*.1")
+install(DIRECTORY man/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man5 COMPONENT runtime
+        FILES_MATCHING PATTERN "*.5")
+install(FILES cli/completion/crisp.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+        RENAME crisp COMPONENT runtime)
+
+# ---- Debian packages (cpack -G DEB): crisp (the tool, data, man pages, Python module) and
+# libcrisp-dev (headers, static libraries, CMake package, pkg-config). For packages that
+# other machines install, configure with -DCRISP_NATIVE=OFF.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME crisp)
+set(CPACK_PACKAGE_VENDOR "crisp developers")
+set(CPACK_PACKAGE_CONTACT "crisp developers <crisp-dev@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Compliant torque control for robot arms driven by policies")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+# Install with DESTDIR under prefix /usr, so rules that depend on the prefix (Debian's
+# python3/dist-packages for /usr) see the real one.
+set(CPACK_SET_DESTDIR ON)
+set(CPACK_INSTALL_PREFIX /usr)
+set(CPACK_DEB_COMPONENT_INSTALL ON)
+set(CPACK_COMPONENTS_ALL runtime development)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME crisp)
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_SECTION science)
+# The shared libraries the binary links (MuJoCo, Cyclone DDS, HDF5, ...) from dpkg-shlibdeps;
+# the Python module's interpreter and numpy by name.
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "python3 (>= 3.11), python3 (<< 3.12), python3-numpy")
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_SUGGESTS "python3-h5py")
+set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_NAME libcrisp-dev)
+set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_SECTION libdevel)
+# What crispConfig.cmake finds: the -dev packages of every library the static ones use.
+set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_DEPENDS
+    "crisp (= ${PROJECT_VERSION}), libeigen3-dev (>= 3.4), liburdfdom-dev, libtinyxml-dev, pkg-config, libyaml-cpp-dev, libfmt-dev, nlohmann-json3-dev, libmujoco-dev, libbullet-dev, libbullet-extras-dev, libceres-dev, cyclonedds-dev, libhdf5-dev")
+set(CPACK_COMPONENT_RUNTIME_DESCRIPTION "crisp command-line tool, robot descriptions, man pages, Python module")
+set(CPACK_COMPONENT_DEVELOPMENT_DESCRIPTION "crisp libraries and headers for your own programs")
+include(CPack)
+
 enable_testing()
 add_subdirectory(tests)

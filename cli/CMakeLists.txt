@@ -1,11 +1,10 @@
-find_package(Git QUIET)
-set(CRISP_GIT_COMMIT "unknown")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
-                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE CRISP_GIT_COMMIT
-                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-endif()
-configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp @ONLY)
+set(CRISP_VERSION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp)
+add_custom_target(crisp_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DTEMPLATE=${CMAKE_CURRENT_SOURCE_DIR}/src/version.hpp.in -DOUTPUT=${CRISP_VERSION_HEADER}
+          -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/version.cmake
+  BYPRODUCTS ${CRISP_VERSION_HEADER}
+  COMMENT "crisp version and git commit")
 
 # Every subcommand, as a library so tests can reach them; the binary is main() alone.
 file(GLOB CRISP_CLI_SOURCES CONFIGURE_DEPENDS src/*.cpp)
@@ -18,6 +17,7 @@ target_link_libraries(crisp_cli PUBLIC crisp::core crisp::control crisp::presets
 
 add_executable(crisp src/main.cpp)
 target_link_libraries(crisp PRIVATE crisp_cli)
+add_dependencies(crisp_cli crisp_version)
 set_target_properties(crisp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-target_link_libraries(crisp_cli PUBLIC crisp::identify crisp::can crisp::teleop)
+target_link_libraries(crisp_cli PUBLIC crisp::identify crisp::can crisp::teleop crisp::record)
 target_link_libraries(crisp_cli PUBLIC crisp::dds)

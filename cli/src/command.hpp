@@ -31,6 +31,7 @@ void addCanCommand(CLI::App& app, int& exit_code);
 void addTeleopCommand(CLI::App& app, int& exit_code);
 void addTopicsCommand(CLI::App& app, int& exit_code);
 void addBenchDdsCommand(CLI::App& bench, int& exit_code);
+void addCompleteCommand(CLI::App& app, int& exit_code);
 
 // Parses "v1,v2,...,vn" (n given) for options such as --q.
 std::vector<double> parseVector(const std::string& text, std::size_t expected, const char* option);

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   addCanCommand(app, exit_code);
   addTeleopCommand(app, exit_code);
   addTopicsCommand(app, exit_code);
+  addCompleteCommand(app, exit_code);
   app.parse_complete_callback([&] {
     if (!data_dir.empty()) setDataDirectoryOverride(data_dir);
   });

@@ -67,10 +67,15 @@ void setDataDirectoryOverride(const std::string& directory) { dataDirectoryOverr
 std::string dataDirectory() {
   if (!dataDirectoryOverride().empty()) return dataDirectoryOverride();
   if (const char* env = std::getenv("CRISP_DATA_DIR"); env != nullptr && *env != '\0') return env;
+  // Installed (PREFIX/bin/crisp beside PREFIX/share/crisp) before the source tree, so an
+  // installed binary never reads a checkout that happens to still exist.
+  const std::string installed =
+      (executableDirectory() / ".." / "share" / "crisp").lexically_normal().string();
+  if (fs::is_directory(fs::path(installed) / "robots")) return installed;
 #ifdef CRISP_SOURCE_DATA_DIR
   if (fs::is_directory(fs::path(CRISP_SOURCE_DATA_DIR) / "robots")) return CRISP_SOURCE_DATA_DIR;
 #endif
-  return (executableDirectory() / ".." / "share" / "crisp").lexically_normal().string();
+  return installed;
 }
 
 std::vector<std::string> availableRobots() {
