@@ -33,6 +33,18 @@ if(CRISP_TELEOP_SOURCES)
   target_link_libraries(crisp_teleop PUBLIC crisp::loop PRIVATE fmt::fmt)
 endif()
 
+# Episode recording: samples of the loop at a chosen fps, into HDF5 files in the robomimic
+# layout (crisp record, --record-episodes).
+find_package(HDF5 REQUIRED COMPONENTS C)
+file(GLOB CRISP_RECORD_SOURCES CONFIGURE_DEPENDS src/record/*.cpp)
+if(CRISP_RECORD_SOURCES)
+  add_library(crisp_record ${CRISP_RECORD_SOURCES})
+  add_library(crisp::record ALIAS crisp_record)
+  target_include_directories(crisp_record PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  target_link_libraries(crisp_record PUBLIC crisp::loop Threads::Threads
+                                     PRIVATE HDF5::HDF5 fmt::fmt)
+endif()
+
 # The network bridge of `crisp run --dds` and its client: ROS 2 wire-compatible topics over
 # Cyclone DDS. The message types come from idl/ through idlc at build time (into the build
 # tree: generated code is never committed).
@@ -66,4 +78,19 @@ if(CycloneDDS_FOUND AND CRISP_IDLC AND CRISP_DDS_SOURCES)
   set_target_properties(crisp_dds PROPERTIES POSITION_INDEPENDENT_CODE ON)  # for a Python module
 elseif(CRISP_DDS_SOURCES)
   message(STATUS "crisp: no Cyclone DDS (cyclonedds-dev, cyclonedds-tools): crisp run --dds off")
+endif()
+
+# The Python module `crisp` (client of `crisp run --dds`, in-process simulated robot,
+# Gymnasium-style environments), built with Debian's pybind11 against Debian's python3.
+# The PATH may put another python3 (without numpy) first: prefer Debian's unless told.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the crisp module")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy QUIET)
+find_package(pybind11 CONFIG QUIET)
+if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND AND TARGET crisp_dds)
+  add_subdirectory(python)
+else()
+  message(STATUS "crisp: no Python module (needs python3-dev, python3-numpy, pybind11-dev and "
+                 "the DDS bridge)")
 endif()

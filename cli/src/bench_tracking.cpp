@@ -50,19 +50,6 @@ sim::PlantOptions benchPlantOptions(const RobotDescription& robot, const Model& 
   return plant;
 }
 
-loop::SafetyConfig benchSafety(const RobotDescription& robot, const Model& model) {
-  loop::SafetyConfig safety;
-  safety.safe_state = robot.safe_state == "zero_torque" ? loop::SafeState::kZeroTorque
-                                                        : loop::SafeState::kJointDamping;
-  if (safety.safe_state == loop::SafeState::kJointDamping) {
-    safety.safe_damping = VectorX::Constant(model.dof(), 1.0);  // no preset value: gentle
-    if (static_cast<int>(robot.safe_damping.size()) == model.dof())
-      safety.safe_damping =
-          Eigen::Map<const Eigen::VectorXd>(robot.safe_damping.data(), model.dof());
-  }
-  return safety;
-}
-
 // What a loop run leaves for the metrics: one record per tick.
 struct RunRecord {
   TrackingSample sample;
@@ -90,7 +77,7 @@ class BenchLoop {
         law_(controller_) {
     controller_.configure(model, preset_.parameters);
     config_.rate_hz = kRateHz;
-    config_.safety = benchSafety(robot, model);
+    config_.safety = robotSafetyConfig(robot, model);
     config_.stop_after_fault_s = 0.2;
   }
 

@@ -9,6 +9,7 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
   addBenchDynamicsCommand(*bench, exit_code);
   addBenchControllersCommand(*bench, exit_code);
   addBenchDdsCommand(*bench, exit_code);
+  addBenchFaultsCommand(*bench, exit_code);
 }
 
 }  // namespace crisp::cli

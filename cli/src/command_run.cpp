@@ -26,10 +26,14 @@
 #include "crisp/dds/robot_bridge.hpp"
 #include "crisp/loop/control_loop.hpp"
 #include "crisp/loop/log_writer.hpp"
+#include "crisp/loop/signals_blocked.hpp"
 #include "crisp/loop/target_schedule.hpp"
 #include "crisp/loop/target_stream.hpp"
 #include "crisp/presets/presets.hpp"
 #include "crisp/sim/mujoco_plant.hpp"
+#include "episode_recording.hpp"
+#include "live_parameters.hpp"
+#include "process_memory.hpp"
 #include "robot_catalog.hpp"
 #include "robot_plant.hpp"
 
@@ -68,9 +72,11 @@ struct RunOptions {
   bool no_plant_friction = false;
   unsigned seed = 1;
   bool no_status = false;
-  can::CanRunOptions can;  // --backend can
+  double memory_interval = 60.0;  // s of loop time between RSS samples in the summary
+  can::CanRunOptions can;         // --backend can
   bool dds = false;
   dds::BridgeConfig dds_bridge;  // --dds (crisp-run(1), DDS)
+  RecordingOptions recording;    // --record-episodes (crisp-record(1))
 };
 
 // "0.5" (every kind) or "pose=0.2,joint=0.5,wrench=0.1,stiffness=1" (the kinds named).
@@ -144,21 +150,6 @@ Parameters loadParameters(const RunOptions& options, const RobotDescription& rob
   return result;
 }
 
-VectorX homeConfiguration(const RobotDescription& robot, const Model& model) {
-  const int n = model.dof();
-  VectorX q = VectorX::Zero(n);
-  if (static_cast<int>(robot.home.size()) == n) {
-    for (int i = 0; i < n; ++i) q[i] = robot.home[i];
-    return q;
-  }
-  // No home given: zero, moved inside the limits.
-  for (int i = 0; i < n; ++i) {
-    const JointLimits& l = model.joints[i].limits;
-    if (!l.continuous && l.upper > l.lower) q[i] = std::clamp(0.0, l.lower, l.upper);
-  }
-  return q;
-}
-
 sim::PlantOptions plantOptions(const RunOptions& options, const RobotDescription& robot,
                                const Model& model, const VectorX& home) {
   sim::PlantOptions plant =
@@ -172,18 +163,7 @@ sim::PlantOptions plantOptions(const RunOptions& options, const RobotDescription
 
 loop::SafetyConfig safetyConfig(const RunOptions& options, const RobotDescription& robot,
                                 const Model& model) {
-  loop::SafetyConfig safety;
-  safety.safe_state = robot.safe_state == "zero_torque" ? loop::SafeState::kZeroTorque
-                                                        : loop::SafeState::kJointDamping;
-  if (safety.safe_state == loop::SafeState::kJointDamping) {
-    if (static_cast<int>(robot.safe_damping.size()) == model.dof()) {
-      safety.safe_damping =
-          Eigen::Map<const Eigen::VectorXd>(robot.safe_damping.data(), model.dof());
-    } else {
-      // No preset value (e.g. --urdf): 1 Nm s/rad per joint, gentle on any arm.
-      safety.safe_damping = VectorX::Constant(model.dof(), 1.0);
-    }
-  }
+  loop::SafetyConfig safety = robotSafetyConfig(robot, model);
   safety.joint_limit_margin = options.limit_margin;
   return safety;
 }
@@ -229,23 +209,6 @@ json canSummary(const can::CanBackend& bus) {
           {"unknown_frames", bus.unknownFrames()},
           {"fault", bus.fault() == can::CanFault::kNone ? json(nullptr) : json(bus.lastError())}};
 }
-
-// Blocks SIGINT and SIGTERM in the threads created while it lives (they inherit the mask),
-// so that only the main thread takes them.
-class SignalsBlocked {
- public:
-  SignalsBlocked() {
-    sigset_t set;
-    sigemptyset(&set);
-    sigaddset(&set, SIGINT);
-    sigaddset(&set, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &set, &previous_);
-  }
-  ~SignalsBlocked() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
-
- private:
-  sigset_t previous_;
-};
 
 void installStopHandlers() {
   struct sigaction action {};
@@ -438,6 +401,15 @@ void printSummary(const json& j) {
   if (!j["log"].is_null())
     fmt::print("  log        {}: {} rows, {} dropped\n", j["log"]["path"].get<std::string>(),
                j["log"]["rows"].get<std::uint64_t>(), j["ring_drops"].get<std::uint64_t>());
+  if (j["log"].is_object() && j["log"].contains("error"))
+    fmt::print("  log        {}\n", j["log"]["error"].get<std::string>());
+  if (j.contains("memory")) {
+    std::string samples;
+    for (const json& m : j["memory"]["rss_kb_at"])
+      samples += fmt::format("; at {:.0f} s {} kB (peak {} kB)", m["t_s"].get<double>(),
+                             m["rss_kb"].get<long>(), m["peak_rss_kb"].get<long>());
+    fmt::print("  memory     peak RSS {} kB{}\n", j["memory"]["peak_rss_kb"].get<long>(), samples);
+  }
   const json& rt = j["realtime"];
   if (rt["mode"] != "off") {
     fmt::print("  realtime   SCHED_FIFO {}, memory {}, CPU {}\n",
@@ -470,6 +442,7 @@ void validateOptions(const RunOptions& o) {
   if (!(o.stop_after_fault >= 0.0)) throw UsageError("--stop-after-fault must be >= 0 s");
   if (!(o.limit_margin >= 0.0)) throw UsageError("--limit-margin must be >= 0 rad");
   if (!(o.payload >= 0.0)) throw UsageError("--payload must be >= 0 kg");
+  if (!(o.memory_interval > 0.0)) throw UsageError("--memory-interval must be > 0 s");
   try {
     if (o.dds) dds::validateBridgeConfig(o.dds_bridge);
   } catch (const std::invalid_argument& e) {
@@ -570,6 +543,7 @@ int runCommand(const RunOptions& options) {
   config.log_capacity = options.log.empty() ? 0 : (1u << 14);
   config.wait_for_log_space = options.fast;
   config.schedule = schedule ? &*schedule : nullptr;
+  configureRecording(options.recording, config);
   loop::ControlLoop loop(model, plant, law, config);
 
   std::unique_ptr<loop::LogWriter> writer;
@@ -577,18 +551,15 @@ int runCommand(const RunOptions& options) {
     writer = std::make_unique<loop::LogWriter>(options.log, n, *loop.logRing());
   std::unique_ptr<dds::RobotBridge> bridge;  // its endpoints exist before the loop starts
   if (options.dds) bridge = std::make_unique<dds::RobotBridge>(loop, options.dds_bridge);
+  const std::unique_ptr<EpisodeRecording> recording =
+      EpisodeRecording::open(options.recording, loop,
+                             {"run", robot.name, parameters.name, plant.name(), options.rate,
+                              &parameters.preset.parameters, &model},
+                             options.targets == "-", [&loop] { loop.requestStop(); });
 
   // Parameters from stdin: applied to a copy of the preset, validated, then published.
   presets::LoadedPreset live = parameters.preset;
-  auto set_parameter = [&live, &model, &loop](const std::string& key, const std::string& value) {
-    try {
-      presets::setParameter(live, key, value, model);
-    } catch (const std::exception& e) {
-      return std::string(e.what());
-    }
-    loop.publishParameters(live.parameters);
-    return std::string();
-  };
+  const loop::TargetStream::ParameterSetter set_parameter = liveParameterSetter(live, model, loop);
   std::unique_ptr<loop::TargetStream> stream;
   if (options.targets == "-")
     stream = std::make_unique<loop::TargetStream>(STDIN_FILENO, "stdin", loop, set_parameter);
@@ -603,11 +574,12 @@ int runCommand(const RunOptions& options) {
   g_stop_requested.store(false);
   installStopHandlers();
   {
-    SignalsBlocked blocked;  // the threads started here leave signals to this one
+    loop::SignalsBlocked blocked;  // the threads started here leave signals to this one
     if (writer) writer->start();
     outcome.realtime = loop.start();
     if (stream) stream->start();
     if (bridge) bridge->start();
+    if (recording) recording->start();
   }
   for (const std::string& problem : outcome.realtime.problems)
     std::cerr << "crisp run: warning: " << problem << "\n";
@@ -615,12 +587,25 @@ int runCommand(const RunOptions& options) {
   const bool status = !options.no_status && isatty(STDERR_FILENO);
   auto last_status = std::chrono::steady_clock::now();
   bool by_signal = false;
+  json memory_samples = json::array();  // RSS every --memory-interval s of loop time
+  double next_memory_sample = options.memory_interval;
+  const auto sample_memory = [&] {
+    while (static_cast<double>(loop.ticks()) / options.rate >= next_memory_sample - 1e-9) {
+      memory_samples.push_back({{"t_s", next_memory_sample},
+                                {"rss_kb", residentSetKb()},
+                                {"peak_rss_kb", peakResidentSetKb()}});
+      next_memory_sample += options.memory_interval;
+    }
+  };
   while (loop.running()) {
     if (g_stop_requested.load()) {
       by_signal = true;
       loop.requestStop();
       break;
     }
+    // An unrecorded run is not what was asked for: the safe state, as for any fault.
+    if (writer && writer->failed()) loop.requestFault(loop::FaultReason::kLogWriteFailed);
+    sample_memory();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     if (status && std::chrono::steady_clock::now() - last_status > std::chrono::milliseconds(100)) {
       last_status = std::chrono::steady_clock::now();
@@ -630,6 +615,7 @@ int runCommand(const RunOptions& options) {
   }
   if (bridge) bridge->stop();
   loop.join();
+  sample_memory();  // the last interval, when the run ends on it
   if (stream) stream->stop();
   if (status) fmt::print(stderr, "\n");
   // Default handling again: a signal now ends the process as usual.
@@ -647,26 +633,41 @@ int runCommand(const RunOptions& options) {
                        : stats.faulted()      ? "fault"
                        : config.max_ticks > 0 ? "duration"
                                               : "stop";
+  if (recording && recording->quitRequested()) outcome.stopped_by = "recording quit";
   if (stream && stream->failed()) outcome.input_error = stream->error();
+  std::string log_error;
   if (writer) {
     outcome.log_path = options.log;
-    outcome.log_rows = writer->finish();
+    try {
+      outcome.log_rows = writer->finish();
+    } catch (const std::runtime_error& e) {  // reported in the summary, exit code 1
+      outcome.log_rows = writer->rows();
+      log_error = e.what();
+    }
   }
   json summary = summaryJson(outcome, loop, model, config.safety.joint_limit_margin);
+  if (!log_error.empty()) summary["log"]["error"] = log_error;
+  summary["memory"] = {{"peak_rss_kb", peakResidentSetKb()},
+                       {"rss_kb", residentSetKb()},
+                       {"rss_kb_at", memory_samples}};
   if (const can::CanBackend* bus = can::findCanBackend(plant)) summary["can"] = canSummary(*bus);
   if (stats.faulted() && !plant.lastError().empty()) summary["backend_error"] = plant.lastError();
   if (bridge) summary["dds"] = dds::toJson(bridge->statistics());
+  if (recording) summary["recording"] = recording->finish();
   if (options.json) {
     printJson(summary);
   } else {
     printSummary(summary);
+    if (recording) printRecordingSummary(summary["recording"]);
   }
   if (stats.ring_drops > 0)
     std::cerr << "crisp run: warning: the log ring overflowed: " << stats.ring_drops
               << " rows are missing from " << options.log << "\n";
   if (!outcome.input_error.empty() && options.json)
     std::cerr << "crisp run: " << outcome.input_error << "\n";
-  return stats.faulted() ? kExitFailure : 0;
+  if (!log_error.empty() && options.json) std::cerr << "crisp run: " << log_error << "\n";
+  if (recording && recording->failed()) return kExitFailure;  // crisp-record(1)
+  return stats.faulted() || !log_error.empty() ? kExitFailure : 0;
 }
 
 }  // namespace
@@ -724,6 +725,8 @@ void addRunCommand(CLI::App& app, int& exit_code) {
                     "Sim: no joint friction in the plant");
   command->add_option("--seed", options->seed, "Sim: measurement-noise seed");
   command->add_flag("--no-status", options->no_status, "No live status line on the terminal");
+  command->add_option("--memory-interval", options->memory_interval,
+                      "Seconds of loop time between RSS samples in the summary (default 60)");
   // --backend can (crisp-can(1)).
   can::CanRunOptions& c = options->can;
   command->add_option("--can-interface", c.interfaces,
@@ -770,6 +773,7 @@ void addRunCommand(CLI::App& app, int& exit_code) {
   command
       ->add_option("--dds-joint-rate", d.joint_rate_hz, "DDS: joint_states rate (Hz, default 1000)")
       ->needs(dds_flag);
+  addRecordingOptions(*command, options->recording);
   command->callback([options, realtime, &exit_code] {
     if (realtime->count() > 0 && options->realtime.empty()) options->realtime = "try";
     exit_code = runCommand(*options);

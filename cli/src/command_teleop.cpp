@@ -24,6 +24,7 @@
 #include "crisp/can/can_run_options.hpp"
 #include "crisp/control/controller.hpp"
 #include "crisp/loop/control_loop.hpp"
+#include "crisp/loop/signals_blocked.hpp"
 #include "crisp/presets/presets.hpp"
 #include "crisp/sim/mujoco_plant.hpp"
 #include "crisp/teleop/contact_tap.hpp"
@@ -34,6 +35,7 @@
 #include "crisp/teleop/teleop_bridge.hpp"
 #include "crisp/teleop/teleop_plot.hpp"
 #include "crisp/teleop/virtual_operator.hpp"
+#include "episode_recording.hpp"
 #include "robot_catalog.hpp"
 #include "robot_plant.hpp"
 
@@ -80,6 +82,7 @@ struct TeleopOptions {
   std::string realtime;
   int priority = 80;
   bool no_status = false;
+  RecordingOptions recording;  // --record-episodes: the follower (crisp-record(1))
 };
 
 // "fr3:sim" or "fr3:can:can0".
@@ -127,14 +130,6 @@ struct Arm {
   loop::SafetyConfig safety;
 };
 
-VectorX homeOf(const RobotDescription& robot, const Model& model) {
-  const int n = model.dof();
-  VectorX q = VectorX::Zero(n);
-  if (static_cast<int>(robot.home.size()) == n)
-    for (int i = 0; i < n; ++i) q[i] = robot.home[i];
-  return q;
-}
-
 control::ControllerParameters presetOf(const RobotDescription& robot, const Model& model,
                                        const std::string& name, const char* option) {
   const fs::path directory = fs::path(robot.preset_path).parent_path();
@@ -146,19 +141,6 @@ control::ControllerParameters presetOf(const RobotDescription& robot, const Mode
                                  robot.name, list.empty() ? "none" : list));
   }
   return presets::loadRobotPreset(directory.string(), name, model).parameters;
-}
-
-loop::SafetyConfig safetyOf(const RobotDescription& robot, const Model& model) {
-  loop::SafetyConfig safety;
-  safety.safe_state = robot.safe_state == "zero_torque" ? loop::SafeState::kZeroTorque
-                                                        : loop::SafeState::kJointDamping;
-  if (safety.safe_state == loop::SafeState::kJointDamping) {
-    safety.safe_damping =
-        static_cast<int>(robot.safe_damping.size()) == model.dof()
-            ? VectorX(Eigen::Map<const Eigen::VectorXd>(robot.safe_damping.data(), model.dof()))
-            : VectorX::Constant(model.dof(), 1.0);
-  }
-  return safety;
 }
 
 sim::PlantOptions plantOptionsOf(const Arm& arm, const std::string& scene, double distance,
@@ -198,10 +180,10 @@ void loadArm(Arm& arm, const std::string& spec_text, const char* role) {
     throw UsageError(fmt::format("{} '{}': {} has no MuJoCo model for the sim backend", role,
                                  spec_text, arm.robot.name));
   }
-  arm.home = homeOf(arm.robot, *arm.model);
+  arm.home = homeConfiguration(arm.robot, *arm.model);
   Data data(*arm.model);
   arm.start_pose = framePose(*arm.model, data, arm.home, arm.model->end_effector);
-  arm.safety = safetyOf(arm.robot, *arm.model);
+  arm.safety = robotSafetyConfig(arm.robot, *arm.model);
 }
 
 Vector3d parseBox(const std::string& text) {
@@ -295,21 +277,6 @@ control::ControllerParameters leaderParameters(const TeleopOptions& o, const Arm
   }
   return p;
 }
-
-class SignalsBlockedHere {
- public:
-  SignalsBlockedHere() {
-    sigset_t set;
-    sigemptyset(&set);
-    sigaddset(&set, SIGINT);
-    sigaddset(&set, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &set, &previous_);
-  }
-  ~SignalsBlockedHere() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
-
- private:
-  sigset_t previous_;
-};
 
 void installTeleopStopHandlers() {
   struct sigaction action {};
@@ -548,12 +515,27 @@ int teleopCommand(TeleopOptions o) {
       for (const loop::TargetKind kind : {loop::TargetKind::kPose, loop::TargetKind::kJoint})
         config.watchdog.timeout_s[static_cast<int>(kind)] =
             std::max(config.watchdog.timeout_s[static_cast<int>(kind)], 3.0 / o.stream_rate);
+    if (&arm == &follower) configureRecording(o.recording, config);
     return config;
   };
   loop::ControlLoop leader_loop(*leader.model, leader_backend, leader_law, loopConfig(leader));
   loop::ControlLoop follower_loop(*follower.model, follower_backend, follower_law,
                                   loopConfig(follower));
   bridge.connect(leader_loop, follower_loop);
+  const std::unique_ptr<EpisodeRecording> recording =
+      EpisodeRecording::open(o.recording, follower_loop,
+                             {"teleop",
+                              follower.robot.name,
+                              follower.preset_name,
+                              follower.backend->name(),
+                              kLoopRate,
+                              &follower.parameters,
+                              follower.model.get(),
+                              {{"leader", o.leader}, {"follower", o.follower}, {"mode", o.mode}}},
+                             false, [&leader_loop, &follower_loop] {
+                               leader_loop.requestStop();
+                               follower_loop.requestStop();
+                             });
 
   std::unique_ptr<teleop::RecordWriter> writer;
   if (ring)
@@ -565,8 +547,9 @@ int teleopCommand(TeleopOptions o) {
   installTeleopStopHandlers();
   std::vector<std::string> problems;
   {
-    SignalsBlockedHere blocked;  // the threads started here leave signals to this one
+    loop::SignalsBlocked blocked;  // the threads started here leave signals to this one
     if (writer) writer->start();
+    if (recording) recording->start();
     // The follower first: the leader's bridge streams into it from its first tick.
     try {
       for (const std::string& p : follower_loop.start().problems)
@@ -642,12 +625,14 @@ int teleopCommand(TeleopOptions o) {
       result["plot"] = o.plot;
     }
   }
+  if (recording) result["recording"] = recording->finish();
   if (o.json) {
     printJson(result);
   } else {
     printSummary(result);
+    if (recording) printRecordingSummary(result["recording"]);
   }
-  return faulted ? kExitFailure : 0;
+  return faulted || (recording && recording->failed()) ? kExitFailure : 0;
 }
 
 }  // namespace
@@ -741,6 +726,7 @@ void addTeleopCommand(CLI::App& app, int& exit_code) {
   command->add_option("--priority", options->priority,
                       "SCHED_FIFO priority with --realtime (1..99, default 80)");
   command->add_flag("--no-status", options->no_status, "No live status line on the terminal");
+  addRecordingOptions(*command, options->recording);
   command->callback([options, realtime, &exit_code] {
     if (realtime->count() > 0 && options->realtime.empty()) options->realtime = "try";
     exit_code = teleopCommand(*options);

@@ -13,8 +13,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("crisp ") + kVersion + " (" + kGitCommit + ")");
   std::string data_dir;
   app.add_option("--data-dir", data_dir,
-                 "Folder with robots/ (default: $CRISP_DATA_DIR, the build tree, then the "
-                 "installed share/crisp)");
+                 "Folder with robots/ (default: $CRISP_DATA_DIR, then the installed "
+                 "PREFIX/share/crisp, then the source tree of a build)");
   int exit_code = 0;
   addRobotsCommand(app, exit_code);
   addInfoCommand(app, exit_code);
@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   addCanCommand(app, exit_code);
   addTeleopCommand(app, exit_code);
   addTopicsCommand(app, exit_code);
+  addRecordCommand(app, exit_code);
   addCompleteCommand(app, exit_code);
   app.parse_complete_callback([&] {
     if (!data_dir.empty()) setDataDirectoryOverride(data_dir);

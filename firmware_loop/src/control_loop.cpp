@@ -77,6 +77,13 @@ ControlLoop::ControlLoop(const Model& model, Backend& backend, ControlLaw& law,
   period_s_ = 1.0 / config.rate_hz;
   period_ns_ = std::llround(1e9 / config.rate_hz);
   if (config.log_capacity > 0) ring_ = std::make_unique<SpscRing<TickRecord>>(config.log_capacity);
+  if (config.sample_capacity > 0) {
+    if (!(config.sample_fps > 0.0 && config.sample_fps <= config.rate_hz))
+      throw std::invalid_argument("sample rate must be within 0..loop rate (" +
+                                  std::to_string(config.rate_hz) + " Hz), got " +
+                                  std::to_string(config.sample_fps));
+    sample_ring_ = std::make_unique<SpscRing<TickRecord>>(config.sample_capacity);
+  }
   tau_cmd_ = VectorX::Zero(n);
   tau_previous_ = VectorX::Zero(n);
   safe_tau_ = VectorX::Zero(n);
@@ -170,8 +177,9 @@ RealtimeReport ControlLoop::start() {
 
 void ControlLoop::requestStop() noexcept { stop_.store(true, std::memory_order_release); }
 
-void ControlLoop::requestFault() noexcept {
-  external_fault_.store(true, std::memory_order_release);
+void ControlLoop::requestFault(FaultReason reason) noexcept {
+  FaultReason none = FaultReason::kNone;
+  external_fault_.compare_exchange_strong(none, reason, std::memory_order_acq_rel);
 }
 
 bool ControlLoop::running() const noexcept {
@@ -410,8 +418,9 @@ void ControlLoop::tick(std::uint64_t index, std::int64_t latency_ns, std::int64_
       tau_cmd_ = output->tau;
     }
   }
-  if (external_fault_.load(std::memory_order_acquire)) {
-    event.reason = FaultReason::kExternal;
+  if (const FaultReason requested = external_fault_.load(std::memory_order_acquire);
+      requested != FaultReason::kNone) {
+    event.reason = requested;
     enterFault(event);
   }
 
@@ -460,6 +469,8 @@ void ControlLoop::tick(std::uint64_t index, std::int64_t latency_ns, std::int64_
   copyVector(backend_state_.tau_measured, r.tau, n);
   copyVector(tau_cmd_, r.tau_cmd, n);
   copyPose(targets_.pose, r.target_position, r.target_quaternion);
+  for (int i = 0; i < 6; ++i)
+    r.external_wrench[i] = backend_state_.has_wrench ? backend_state_.wrench[i] : 0.0;
   if (backend_state_.q.allFinite()) {
     const Transform& ee = measuredPose(backend_state_.q);
     copyPose(ee, r.ee_position, r.ee_quaternion);
@@ -484,6 +495,16 @@ void ControlLoop::tick(std::uint64_t index, std::int64_t latency_ns, std::int64_
       }
     }
     if (ring_->push(r)) ++stats_.log_records;
+  }
+  if (sample_ring_ && index >= next_sample_tick_) {
+    if (free_running_) {
+      const timespec pause = toTimespec(50'000);
+      while (sample_ring_->full() && !stop_.load(std::memory_order_relaxed))
+        nanosleep(&pause, nullptr);
+    }
+    sample_ring_->push(r);  // a full ring counts a drop; the recorder sees the gap in ticks
+    ++samples_taken_;
+    next_sample_tick_ = sampleTick(samples_taken_, config_.rate_hz, config_.sample_fps);
   }
 }
 

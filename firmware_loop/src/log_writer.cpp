@@ -101,8 +101,27 @@ void LogWriter::drain() {
 
 void LogWriter::flush() {
   if (file_ == nullptr || buffer_.empty()) return;
-  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) write_failed_ = true;
+  if (write_failed_) {  // a log with a hole in it would pass for complete: stop at the failure
+    buffer_.clear();
+    return;
+  }
+  // Flushed at once, so that a full disk shows within a drain (a few ms), not at the end.
+  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size() ||
+      std::fflush(file_) != 0)
+    markFailed(errno);
   buffer_.clear();
+}
+
+void LogWriter::markFailed(int error) {
+  if (write_failed_) return;
+  write_failed_ = true;
+  write_errno_ = error;
+  failed_.store(true, std::memory_order_release);
+}
+
+std::string LogWriter::error() const {
+  if (!failed()) return {};
+  return "writing the log " + path_ + " failed: " + std::strerror(write_errno_);
 }
 
 std::uint64_t LogWriter::finish() {
@@ -110,10 +129,9 @@ std::uint64_t LogWriter::finish() {
   if (thread_.joinable()) thread_.join();
   if (file_ != nullptr) {
     drain();  // also when start() was never called
-    if (std::fclose(file_) != 0) write_failed_ = true;
+    if (std::fclose(file_) != 0) markFailed(errno);
     file_ = nullptr;
-    if (write_failed_)
-      throw std::runtime_error("writing the log " + path_ + " failed: " + std::strerror(errno));
+    if (write_failed_) throw std::runtime_error(error());
   }
   return rows();
 }

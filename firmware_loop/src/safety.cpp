@@ -46,6 +46,8 @@ const char* faultReasonName(FaultReason reason) noexcept {
       return "non_finite_torque";
     case FaultReason::kExternal:
       return "external";
+    case FaultReason::kLogWriteFailed:
+      return "log_write_failed";
   }
   return "unknown";
 }
@@ -84,6 +86,9 @@ std::string describeFault(const FaultEvent& event, const Model& model, double jo
       break;
     case FaultReason::kExternal:
       std::snprintf(text, sizeof text, "requested from outside the loop (invalid input)");
+      break;
+    case FaultReason::kLogWriteFailed:
+      std::snprintf(text, sizeof text, "the log could not be written: the run would go unrecorded");
       break;
     case FaultReason::kNone:
       std::snprintf(text, sizeof text, "none");

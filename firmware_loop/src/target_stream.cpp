@@ -15,6 +15,13 @@ namespace {
 
 using nlohmann::json;
 
+// Targets nest two levels ({"parameters": {"task": {...}}}); nlohmann's dump() and
+// yaml-cpp recurse per level, so a hostile line nested 100000 deep overflowed the stack.
+constexpr int kMaxJsonDepth = 16;
+// A line is one JSON object: a stream that never sends a newline must not grow the buffer
+// without bound.
+constexpr std::size_t kMaxLineBytes = 1 << 20;
+
 // A JSON array of exactly n finite numbers; throws std::runtime_error naming the key.
 std::vector<double> numbers(const json& value, const std::string& key, std::size_t n) {
   if (!value.is_array() || value.size() != n)
@@ -66,7 +73,12 @@ std::string TargetStream::handleLine(const std::string& text, int line_number) {
   try {
     json message;
     try {
-      message = json::parse(text);
+      message = json::parse(text, [](int depth, json::parse_event_t, json&) {
+        if (depth > kMaxJsonDepth)
+          throw std::runtime_error("JSON nested deeper than " + std::to_string(kMaxJsonDepth) +
+                                   " levels");
+        return true;
+      });
     } catch (const json::parse_error& e) {
       throw std::runtime_error(std::string("not valid JSON (NaN and Inf are not JSON numbers): ") +
                                e.what());
@@ -175,6 +187,13 @@ void TargetStream::run() {
         loop_.requestFault();
         return;
       }
+    }
+    if (pending.size() > kMaxLineBytes) {
+      error_ = source_ + ":" + std::to_string(line_number + 1) + ": line longer than " +
+               std::to_string(kMaxLineBytes) + " bytes; one JSON object per line";
+      failed_.store(true, std::memory_order_release);
+      loop_.requestFault();
+      return;
     }
     if (end) {
       eof_.store(true, std::memory_order_release);

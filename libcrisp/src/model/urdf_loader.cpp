@@ -4,6 +4,7 @@
 
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -259,7 +260,133 @@ std::string readFile(const std::string& path) {
   return text.str();
 }
 
+// The joints must form a tree: urdfdom links parents and children before it looks for the
+// root, and a loop (a joint from a link to itself, or a cycle) would never be freed.
+void checkJointTree(const TiXmlElement& robot, const std::string& source) {
+  struct ParentJoint {
+    std::string parent, joint;
+    int line;
+  };
+  std::map<std::string, ParentJoint> parent_of;  // child link -> its joint
+  const auto linkOf = [](const TiXmlElement& joint, const char* role) -> const char* {
+    const TiXmlElement* element = joint.FirstChildElement(role);
+    return element != nullptr ? element->Attribute("link") : nullptr;
+  };
+  for (const TiXmlElement* e = robot.FirstChildElement("joint"); e;
+       e = e->NextSiblingElement("joint")) {
+    const char* parent = linkOf(*e, "parent");
+    const char* child = linkOf(*e, "child");
+    if (parent == nullptr || child == nullptr) continue;  // urdfdom names what is missing
+    const char* name = e->Attribute("name");
+    const std::string where =
+        source + ":" + std::to_string(e->Row()) + ": joint '" + (name != nullptr ? name : "") + "'";
+    if (std::string(parent) == child) {
+      throw ModelError(where + ": its parent and child are the same link '" + child +
+                       "'; the joints of a URDF form a tree");
+    }
+    const auto [it, inserted] =
+        parent_of.emplace(child, ParentJoint{parent, name != nullptr ? name : "", e->Row()});
+    if (!inserted) {
+      throw ModelError(where + ": link '" + child + "' is already the child of joint '" +
+                       it->second.joint + "' (line " + std::to_string(it->second.line) +
+                       "); a link has one parent joint");
+    }
+  }
+  for (const auto& [start, first] : parent_of) {
+    std::string link = first.parent;
+    for (std::size_t steps = 0; steps <= parent_of.size(); ++steps) {
+      if (link == start) {
+        throw ModelError(source + ":" + std::to_string(first.line) + ": joint '" + first.joint +
+                         "': the joints form a loop through link '" + start +
+                         "'; the joints of a URDF form a tree");
+      }
+      const auto up = parent_of.find(link);
+      if (up == parent_of.end()) break;
+      link = up->second.parent;
+    }
+  }
+}
+
+// tinyxml skips a multi-byte UTF-8 character by its first byte's length without looking for
+// the end of the text: a truncated character at the end made it read past the buffer.
+void checkUtf8(const std::string& xml, const std::string& source) {
+  int line = 1;
+  for (std::size_t i = 0; i < xml.size();) {
+    const auto byte = static_cast<unsigned char>(xml[i]);
+    if (byte == '\n') ++line;
+    std::size_t length = 1;
+    if (byte >= 0xC2 && byte <= 0xDF) {
+      length = 2;
+    } else if (byte >= 0xE0 && byte <= 0xEF) {
+      length = 3;
+    } else if (byte >= 0xF0 && byte <= 0xF4) {
+      length = 4;
+    } else if (byte >= 0x80) {
+      length = 0;
+    }
+    bool valid = length > 0 && i + length <= xml.size();
+    for (std::size_t k = 1; valid && k < length; ++k)
+      valid = (static_cast<unsigned char>(xml[i + k]) & 0xC0) == 0x80;
+    if (!valid) {
+      throw ModelError(source + ":" + std::to_string(line) + ": not valid UTF-8 (byte " +
+                       std::to_string(i + 1) + "); a URDF is UTF-8 text");
+    }
+    i += length;
+  }
+}
+
+// tinyxml parses nested elements recursively: a hostile file nested a hundred thousand deep
+// would overflow the stack. URDF nests a few levels (robot, link, visual, geometry, mesh).
+constexpr int kMaxXmlDepth = 64;
+
+void checkXmlDepth(const std::string& xml, const std::string& source) {
+  int depth = 0, line = 1;
+  const auto skipPast = [&](std::size_t from, const char* end) {
+    const std::size_t at = xml.find(end, from);
+    const std::size_t stop = at == std::string::npos ? xml.size() : at + std::strlen(end);
+    line += static_cast<int>(std::count(xml.begin() + static_cast<std::ptrdiff_t>(from),
+                                        xml.begin() + static_cast<std::ptrdiff_t>(stop), '\n'));
+    return stop;
+  };
+  for (std::size_t i = 0; i < xml.size();) {
+    if (xml[i] != '<') {
+      if (xml[i++] == '\n') ++line;
+      continue;
+    }
+    if (xml.compare(i, 4, "<!--") == 0) {
+      i = skipPast(i, "-->");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      i = skipPast(i, "]]>");
+    } else if (xml.compare(i, 2, "<?") == 0 || xml.compare(i, 2, "<!") == 0) {
+      i = skipPast(i, ">");
+    } else if (xml.compare(i, 2, "</") == 0) {
+      --depth;
+      i = skipPast(i, ">");
+    } else {
+      // A start tag: to its '>' outside quoted attribute values; "/>" closes it at once.
+      std::size_t j = i + 1;
+      char quote = 0;
+      for (; j < xml.size() && (quote != 0 || xml[j] != '>'); ++j) {
+        if (xml[j] == '\n') ++line;
+        if (quote == 0 && (xml[j] == '"' || xml[j] == '\'')) {
+          quote = xml[j];
+        } else if (xml[j] == quote) {
+          quote = 0;
+        }
+      }
+      if (j >= xml.size() || xml[j - 1] != '/') ++depth;
+      if (depth > kMaxXmlDepth) {
+        throw ModelError(source + ":" + std::to_string(line) + ": elements nested deeper than " +
+                         std::to_string(kMaxXmlDepth) + " levels; not a URDF");
+      }
+      i = j + 1;
+    }
+  }
+}
+
 SourceLines checkXml(const std::string& xml, const std::string& source) {
+  checkUtf8(xml, source);
+  checkXmlDepth(xml, source);
   TiXmlDocument document;
   document.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (document.Error()) {
@@ -276,6 +403,7 @@ SourceLines checkXml(const std::string& xml, const std::string& source) {
     if (e->ValueStr() == "link") lines.links[name] = e->Row();
     if (e->ValueStr() == "joint") lines.joints[name] = e->Row();
   }
+  checkJointTree(*robot, source);
   return lines;
 }
 

@@ -23,6 +23,9 @@ struct Entry {
 // "source:line: message" (no line when line <= 0).
 [[noreturn]] void fail(const std::string& source, int line, const std::string& message);
 
+// Throws PresetError for text yaml-cpp 0.7 would loop on forever (a ',' starting a value
+// outside [ ] and { }); parseYaml and setParameter call it first.
+void rejectBlockComma(const std::string& text, const std::string& source);
 // Parses one YAML document; syntax errors become PresetErrors with the line.
 YAML::Node parseYaml(const std::string& text, const std::string& source);
 // The leaves of a map, nested keys joined with dots (`task: {k_pos_x: 1}` and

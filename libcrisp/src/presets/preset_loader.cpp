@@ -167,6 +167,11 @@ SetResult setParameter(LoadedPreset& preset, const std::string& key, const std::
   prepareTerms(state);
   YAML::Node value;
   try {
+    detail::rejectBlockComma(yaml_value, "");
+  } catch (const PresetError& e) {
+    throw PresetError(key + ": the value '" + yaml_value + "' is not YAML: " + e.what());
+  }
+  try {
     value = YAML::Load(yaml_value);
   } catch (const YAML::Exception& e) {
     throw PresetError(key + ": the value '" + yaml_value + "' is not YAML: " + e.msg);

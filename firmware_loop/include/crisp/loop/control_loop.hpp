@@ -21,6 +21,7 @@
 #include "crisp/loop/loop_statistics.hpp"
 #include "crisp/loop/realtime.hpp"
 #include "crisp/loop/safety.hpp"
+#include "crisp/loop/sample_clock.hpp"
 #include "crisp/loop/seqlock.hpp"
 #include "crisp/loop/spsc_ring.hpp"
 #include "crisp/loop/target_schedule.hpp"
@@ -45,6 +46,11 @@ struct LoopConfig {
   // With a free-running backend only: wait for ring space instead of dropping, so that no
   // record is lost (there is no deadline to miss).
   bool wait_for_log_space = false;
+  // Samples for an episode recorder: the ticks at sample_fps (sampleTick) also go to a
+  // second SPSC ring of this capacity (power of two; 0: none). A free-running loop waits
+  // for space there (no deadline to miss), a real-time one drops and counts.
+  double sample_fps = 0.0;
+  std::size_t sample_capacity = 0;
   const TargetSchedule* schedule = nullptr;  // scripted targets; must outlive the loop
   // Called on the loop thread just before the first tick and just after the last (for
   // instrumentation such as allocation counters). Plain function pointers: no heap.
@@ -71,8 +77,9 @@ class ControlLoop {
   // std::runtime_error if the first read fails, or if settings are refused with kRequire.
   RealtimeReport start();
   void requestStop() noexcept;
-  // A fault from outside the loop (kExternal): e.g. a target stream found invalid input.
-  void requestFault() noexcept;
+  // A fault from outside the loop: kExternal when a target stream found invalid input,
+  // kLogWriteFailed when the log writer failed. The first request's reason is reported.
+  void requestFault(FaultReason reason = FaultReason::kExternal) noexcept;
   bool running() const noexcept;  // started and not finished
   void join();                    // waits for the thread; statistics() are final after it
 
@@ -87,6 +94,7 @@ class ControlLoop {
   // Out. The newest tick's record; returns the number of ticks published so far.
   std::uint64_t latestState(TickRecord& out) const noexcept { return state_.load(out); }
   SpscRing<TickRecord>* logRing() noexcept { return ring_.get(); }
+  SpscRing<TickRecord>* sampleRing() noexcept { return sample_ring_.get(); }
   std::uint64_t ticks() const noexcept { return ticks_done_.load(std::memory_order_acquire); }
 
   double period() const noexcept { return period_s_; }
@@ -120,6 +128,9 @@ class ControlLoop {
   TripleBuffer<control::ControllerParameters> parameters_in_;
   Seqlock<TickRecord> state_;
   std::unique_ptr<SpscRing<TickRecord>> ring_;
+  std::unique_ptr<SpscRing<TickRecord>> sample_ring_;
+  std::uint64_t samples_taken_ = 0;
+  std::uint64_t next_sample_tick_ = 0;
 
   // Loop-thread state.
   Data data_;
@@ -147,7 +158,7 @@ class ControlLoop {
   std::thread thread_;
   std::atomic<int> go_{0};  // 0: wait, 1: tick, -1: leave without ticking
   std::atomic<bool> stop_{false};
-  std::atomic<bool> external_fault_{false};
+  std::atomic<FaultReason> external_fault_{FaultReason::kNone};  // the first request's reason
   std::atomic<bool> finished_{false};
   std::atomic<std::uint64_t> ticks_done_{0};
   bool started_ = false;

@@ -35,11 +35,17 @@ class LogWriter {
   // returns the number of rows. Throws if the disk refused a write.
   std::uint64_t finish();
   std::uint64_t rows() const noexcept { return rows_.load(std::memory_order_relaxed); }
+  // True from the first write the disk refused (full, I/O error), while the writer runs:
+  // `crisp run` then puts the loop into its safe state (kLogWriteFailed).
+  bool failed() const noexcept { return failed_.load(std::memory_order_acquire); }
+  // "writing the log PATH failed: No space left on device"; valid once failed() is true.
+  std::string error() const;
   const std::string& path() const noexcept { return path_; }
 
  private:
   void drain();
   void flush();
+  void markFailed(int error);
 
   std::string path_;
   int dof_;
@@ -47,6 +53,8 @@ class LogWriter {
   std::FILE* file_ = nullptr;
   std::string buffer_;
   bool write_failed_ = false;
+  int write_errno_ = 0;  // of the first failed write, before failed_ is set
+  std::atomic<bool> failed_{false};
   std::atomic<std::uint64_t> rows_{0};
   std::atomic<bool> stop_{false};
   std::thread thread_;

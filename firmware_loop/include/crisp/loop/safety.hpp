@@ -21,8 +21,9 @@ enum class FaultReason : std::uint8_t {
   kControllerInvalidState,  // the controller flagged kFlagInvalidState
   kNonFiniteTorque,         // the controller's torque is not finite
   kExternal,                // requested from outside the loop (e.g. invalid target input)
+  kLogWriteFailed,          // the log writer could not write (disk full, I/O error)
 };
-inline constexpr int kFaultReasons = 8;
+inline constexpr int kFaultReasons = 9;
 // Snake-case name used in the summary and the JSON ("joint_limit", ...).
 const char* faultReasonName(FaultReason reason) noexcept;
 

@@ -32,9 +32,10 @@ struct TickRecord {
   double target_quaternion[4] = {0, 0, 0, 1};  // x y z w
   double ee_position[3] = {};
   double ee_quaternion[4] = {0, 0, 0, 1};
-  double pose_error[6] = {};  // the controller's task error (task frame, after clipping)
-  double position_error = 0;  // |p_target - p_ee| (m), against the commanded target
-  double rotation_error = 0;  // |Log(R_target R_ee^T)| (rad)
+  double external_wrench[6] = {};  // at the end effector, base axes (F/T or estimate; else 0)
+  double pose_error[6] = {};       // the controller's task error (task frame, after clipping)
+  double position_error = 0;       // |p_target - p_ee| (m), against the commanded target
+  double rotation_error = 0;       // |Log(R_target R_ee^T)| (rad)
   double wakeup_latency_us = 0;
   double compute_us = 0;  // wake-up to torque written
 };

@@ -1,0 +1,23 @@
+#pragma once
+// Reads back a log CSV of `crisp run` (crisp-run(1), LOG) to check that it kept every tick:
+// how many rows, whether the tick column runs 0, 1, 2, ... without a gap, and the first
+// tick at which given flags appear.
+#include <cstdint>
+#include <string>
+
+namespace crisp::cli {
+
+struct LogAudit {
+  bool readable = false;
+  std::uint64_t rows = 0;                 // data rows (the header is not counted)
+  bool ticks_contiguous = false;          // row i has tick i, for every row
+  std::int64_t first_fault_tick = -1;     // first row with loop::kLoopFlagFault
+  std::int64_t first_hold_tick = -1;      // first row with a watchdog hold flag
+  std::uint64_t torque_clamped_rows = 0;  // rows with control::kFlagTorqueClamped
+  std::uint64_t error_clipped_rows = 0;   // rows with control::kFlagErrorClipped
+};
+
+// Throws nothing: an unreadable file gives readable = false.
+LogAudit auditLog(const std::string& path);
+
+}  // namespace crisp::cli

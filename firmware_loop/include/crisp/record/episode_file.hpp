@@ -1,0 +1,63 @@
+#pragma once
+// An HDF5 file of episodes in the robomimic layout, through the HDF5 C API:
+//
+//   /data                      attrs: total (samples in all demos), env_args (JSON string:
+//                              env_name, type "crisp", env_kwargs with robot, preset, backend,
+//                              rate_hz, fps, controller parameters, and the action's meaning)
+//   /data/demo_N               attrs: num_samples, samples_expected, start_tick, fps
+//   /data/demo_N/obs/joint_positions       (N, dof)  rad
+//   /data/demo_N/obs/joint_velocities      (N, dof)  rad/s
+//   /data/demo_N/obs/joint_torques         (N, dof)  measured joint torque, Nm
+//   /data/demo_N/obs/joint_torques_commanded (N, dof) written to the arm, Nm
+//   /data/demo_N/obs/ee_pos, ee_quat       (N, 3), (N, 4 x y z w)  end effector, base frame
+//   /data/demo_N/obs/target_pos, target_quat (N, 3), (N, 4)  the target being tracked
+//   /data/demo_N/obs/external_wrench       (N, 6)  fx fy fz tx ty tz at the end effector
+//   /data/demo_N/actions       (N, 7) the commanded target pose x y z qx qy qz qw (absolute,
+//                              base frame): what the controller tracked at that sample
+//   /data/demo_N/rewards, dones (N,) float64 zeros, uint8 (1 at the last sample)
+//   /data/demo_N/timestamps    (N,) float64 loop time of each sample (s)
+//   /data/demo_N/ticks         (N,) uint64 loop tick of each sample
+//
+// Every dataset is float64 unless said. Demos are numbered from 0 in the order saved; a
+// discarded episode never reaches the file. The file is flushed after each demo, so the
+// demos saved so far survive a crash.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "crisp/loop/tick_record.hpp"
+
+namespace crisp::record {
+
+// The observation keys under obs/, in file order.
+const std::vector<std::string>& observationKeys();
+
+class EpisodeFile {
+ public:
+  // Creates the file (it must not exist); throws std::runtime_error naming it.
+  EpisodeFile(const std::string& path, const std::string& env_args_json, int dof);
+  ~EpisodeFile();
+  EpisodeFile(const EpisodeFile&) = delete;
+  EpisodeFile& operator=(const EpisodeFile&) = delete;
+
+  // Writes the next demo_N and flushes; returns its name. Throws std::runtime_error naming
+  // the file and the demo when HDF5 refuses (the demo number is not reused).
+  std::string writeDemo(const std::vector<loop::TickRecord>& samples,
+                        std::uint64_t samples_expected, double fps);
+  void close();  // throws like writeDemo
+  const std::string& path() const noexcept { return path_; }
+  int demos() const noexcept { return demos_; }
+  std::string nextDemoName() const { return "demo_" + std::to_string(next_demo_); }
+  std::uint64_t total() const noexcept { return total_; }
+
+ private:
+  std::string path_;
+  int dof_;
+  std::int64_t file_ = -1;  // hid_t
+  std::int64_t data_ = -1;
+  int demos_ = 0;
+  int next_demo_ = 0;
+  std::uint64_t total_ = 0;
+};
+
+}  // namespace crisp::record

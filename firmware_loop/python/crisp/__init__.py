@@ -1,0 +1,17 @@
+"""crisp: the Python client of crisp's 1 kHz torque controller.
+
+    import crisp
+    robot = crisp.Robot(namespace="arm").wait_until_ready()   # crisp run --dds --namespace arm
+    sim, robot = crisp.start_sim("fr3")                       # or a simulated arm in-process
+
+Robot and Pose (robot.py), SimRobot and start_sim (sim.py), CartesianEnv and JointEnv
+(envs.py), Box and Dict spaces in numpy alone (spaces.py).
+"""
+
+from . import rotations, spaces
+from .envs import CartesianEnv, JointEnv
+from .robot import Pose, Robot, RobotNotReadyError
+from .sim import SimRobot, robot_info, start_sim
+
+__all__ = ["Pose", "Robot", "RobotNotReadyError", "SimRobot", "start_sim", "robot_info",
+           "CartesianEnv", "JointEnv", "spaces", "rotations"]

@@ -1,0 +1,275 @@
+"""Gymnasium-style environments on a crisp.Robot: Cartesian pose actions (relative or
+absolute, clipped to a workspace box) and joint actions, Dict observations, a fixed control
+frequency (30 Hz by default). They subclass gymnasium.Env and use gymnasium.spaces when
+gymnasium is importable, and crisp.spaces (numpy alone) otherwise; the contract is the same.
+
+Observations: joint_positions (n), joint_velocities (n), ee_pose (x, y, z, qx, qy, qz, qw),
+target (the pose target, 7, or the joint target, n) and external_wrench (fx..tz).
+"""
+
+import time
+
+import numpy as np
+
+from . import rotations
+from ._checks import positive, vector
+from .robot import Pose
+
+try:
+    import gymnasium as _gymnasium
+    from gymnasium import spaces
+    _EnvBase = _gymnasium.Env
+    HAVE_GYMNASIUM = True
+except ImportError:
+    from . import spaces
+    HAVE_GYMNASIUM = False
+
+    class _EnvBase:
+        """What crisp's environments use of gymnasium.Env: np_random seeded by reset()."""
+
+        metadata = {"render_modes": []}
+        render_mode = None
+        _np_random = None
+
+        @property
+        def np_random(self):
+            if self._np_random is None:
+                self._np_random = np.random.default_rng()
+            return self._np_random
+
+        def reset(self, *, seed=None, options=None):
+            if seed is not None:
+                self._np_random = np.random.default_rng(seed)
+
+        def close(self):
+            pass
+
+        @property
+        def unwrapped(self):
+            return self
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            self.close()
+
+
+# Observed joints may pass a limit by the loop's fault margin (0.05 rad) before it faults.
+_JOINT_OBSERVATION_MARGIN = 0.1
+
+
+class _RobotEnv(_EnvBase):
+    def __init__(self, robot, *, control_frequency=30.0, max_episode_steps=300, reward_fn=None,
+                 termination_fn=None, reset_noise=0.0, ready_timeout=10.0):
+        self.robot = robot
+        self.control_frequency = positive(control_frequency, "control_frequency")
+        if max_episode_steps is not None and int(max_episode_steps) < 1:
+            raise ValueError(f"max_episode_steps must be >= 1 or None, got {max_episode_steps!r}")
+        self.max_episode_steps = None if max_episode_steps is None else int(max_episode_steps)
+        self.reward_fn = reward_fn
+        self.termination_fn = termination_fn
+        if not (np.isfinite(reset_noise) and reset_noise >= 0):
+            raise ValueError(f"reset_noise must be >= 0, got {reset_noise!r}")
+        self.reset_noise = float(reset_noise)
+        self.robot.wait_until_ready(ready_timeout)
+        self.nq = len(robot.joint_values)
+        self._steps = 0
+        self._next_step_time = None
+        self._started = False
+
+    # Subclasses: _target_observation(), _apply(action) -> (clipped: bool), _reset_target(rng)
+
+    def _observation_space(self, target_space):
+        inf = np.inf
+        if getattr(self.robot, "joint_limits", None) is not None:
+            lower = np.asarray(self.robot.joint_limits[0]) - _JOINT_OBSERVATION_MARGIN
+            upper = np.asarray(self.robot.joint_limits[1]) + _JOINT_OBSERVATION_MARGIN
+        else:
+            lower, upper = np.full(self.nq, -inf), np.full(self.nq, inf)
+        pose_low = np.array([-inf, -inf, -inf, -1, -1, -1, -1], dtype=np.float64)
+        return spaces.Dict({
+            "joint_positions": spaces.Box(lower, upper, dtype=np.float64),
+            "joint_velocities": spaces.Box(-inf, inf, shape=(self.nq,), dtype=np.float64),
+            "ee_pose": spaces.Box(pose_low, -pose_low, dtype=np.float64),
+            "target": target_space,
+            "external_wrench": spaces.Box(-inf, inf, shape=(6,), dtype=np.float64),
+        })
+
+    def _observation(self):
+        pose = self.robot.end_effector_pose
+        return {
+            "joint_positions": np.asarray(self.robot.joint_values, dtype=np.float64).copy(),
+            "joint_velocities": np.asarray(self.robot.joint_velocities, dtype=np.float64).copy(),
+            "ee_pose": np.concatenate([pose.position, pose.orientation]),
+            "target": self._target_observation(),
+            "external_wrench": np.asarray(self.robot.external_wrench, dtype=np.float64).copy(),
+        }
+
+    def _wait_for_next_step(self):
+        # Absolute step times: a slow step shortens the next wait instead of shifting all.
+        now = time.monotonic()
+        period = 1.0 / self.control_frequency
+        if self._next_step_time is None or self._next_step_time < now - period:
+            self._next_step_time = now
+        self._next_step_time += 1.0 / self.control_frequency
+        delay = self._next_step_time - time.monotonic()
+        if delay > 0:
+            time.sleep(delay)
+
+    def reset(self, *, seed=None, options=None):
+        """Back home (the robot's home()), then, with reset_noise > 0 or options["target"], to
+        a target near it; returns (observation, info)."""
+        super().reset(seed=seed)
+        options = options or {}
+        self.robot.home()
+        info = {"reset_target": self._reset_target(self.np_random, options.get("target"))}
+        self._steps = 0
+        self._next_step_time = None
+        self._started = True
+        self._wait_for_next_step()
+        observation = self._observation()
+        info["steps"] = 0
+        return observation, info
+
+    def step(self, action):
+        if not self._started:
+            raise RuntimeError("step() before reset(): call reset() first")
+        action = vector(action, self.action_space.shape[0], "action")
+        in_space = self.action_space.contains(action)
+        action = np.clip(action, self.action_space.low, self.action_space.high)
+        clipped = self._apply(action)
+        self._steps += 1
+        self._wait_for_next_step()
+        observation = self._observation()
+        info = {"steps": self._steps, "action_clipped": not in_space, "target_clipped": clipped}
+        reward = float(self.reward_fn(observation, action, info)) if self.reward_fn else 0.0
+        terminated = bool(self.termination_fn(observation, info)) if self.termination_fn else False
+        truncated = self.max_episode_steps is not None and self._steps >= self.max_episode_steps
+        return observation, reward, terminated, bool(truncated), info
+
+
+class CartesianEnv(_RobotEnv):
+    """End-effector pose actions.
+
+    action_mode "relative" (default): (dx, dy, dz, rx, ry, rz), a step of the pose target by a
+    translation (m) and a rotation vector (rad), both in the base frame, each within
+    +-max_position_step / +-max_rotation_step. "absolute": (x, y, z, rx, ry, rz), the target
+    position and orientation as a rotation vector. The target's position is clipped to the
+    workspace box (default: the home position +- workspace_half_extent).
+    """
+
+    def __init__(self, robot, *, action_mode="relative", workspace=None,
+                 workspace_half_extent=(0.2, 0.2, 0.2), max_position_step=0.02,
+                 max_rotation_step=0.1, **options):
+        if action_mode not in ("relative", "absolute"):
+            raise ValueError(f"action_mode must be 'relative' or 'absolute', got {action_mode!r}")
+        super().__init__(robot, **options)
+        self.action_mode = action_mode
+        home = robot.home_pose if robot.home_pose is not None else robot.end_effector_pose
+        self.home_pose = home
+        if workspace is None:
+            half = vector(workspace_half_extent, 3, "workspace_half_extent")
+            workspace = (home.position - half, home.position + half)
+        low = vector(workspace[0], 3, "workspace low")
+        high = vector(workspace[1], 3, "workspace high")
+        if np.any(low > high):
+            raise ValueError(f"workspace: low {low} must be <= high {high}")
+        self.workspace = spaces.Box(low, high, dtype=np.float64)
+        if action_mode == "relative":
+            step = np.array([max_position_step] * 3 + [max_rotation_step] * 3, dtype=np.float64)
+            self.action_space = spaces.Box(-step, step, dtype=np.float64)
+        else:
+            self.action_space = spaces.Box(np.concatenate([low, [-np.pi] * 3]),
+                                           np.concatenate([high, [np.pi] * 3]), dtype=np.float64)
+        pose_low = np.concatenate([low, [-1.0] * 4])
+        pose_high = np.concatenate([high, [1.0] * 4])
+        self.observation_space = self._observation_space(
+            spaces.Box(pose_low, pose_high, dtype=np.float64))
+        self._target = home.copy()
+
+    def _target_observation(self):
+        return self._target.as_array()
+
+    def _send(self, position, orientation):
+        clipped_position = np.clip(position, self.workspace.low, self.workspace.high)
+        self._target = Pose(clipped_position, orientation)
+        self.robot.set_target(self._target)
+        return bool(np.any(clipped_position != position))
+
+    def _reset_target(self, rng, target):
+        if target is not None:
+            pose = target if isinstance(target, Pose) else Pose.from_array(target)
+            self._send(pose.position, pose.orientation)
+        else:
+            noise = rng.uniform(-self.reset_noise, self.reset_noise, size=3)
+            self._send(self.home_pose.position + noise, self.home_pose.orientation)
+        return self._target.as_array()
+
+    def _apply(self, action):
+        if self.action_mode == "relative":
+            position = self._target.position + action[:3]
+            orientation = rotations.multiply(rotations.from_rotation_vector(action[3:]),
+                                             self._target.orientation)
+        else:
+            position = action[:3]
+            orientation = rotations.from_rotation_vector(action[3:])
+        return self._send(position, orientation)
+
+
+class JointEnv(_RobotEnv):
+    """Joint position actions (rad, the robot's joint order), for a robot under joint control
+    (e.g. crisp run --preset joint_impedance).
+
+    action_mode "absolute" (default): the joint target, within the joint limits (needed:
+    robot.joint_limits or joint_limits=(lower, upper)). "relative": a step of the joint target
+    within +-max_joint_step. The target is clipped to the joint limits when they are known.
+    """
+
+    def __init__(self, robot, *, action_mode="absolute", joint_limits=None, max_joint_step=0.05,
+                 **options):
+        if action_mode not in ("relative", "absolute"):
+            raise ValueError(f"action_mode must be 'relative' or 'absolute', got {action_mode!r}")
+        super().__init__(robot, **options)
+        self.action_mode = action_mode
+        limits = joint_limits if joint_limits is not None else getattr(robot, "joint_limits", None)
+        if limits is None and action_mode == "absolute":
+            raise ValueError("JointEnv(action_mode='absolute') needs joint limits: give "
+                             "joint_limits=(lower, upper) or a robot that knows them "
+                             "(crisp.Robot(robot='fr3'), crisp.SimRobot().connect())")
+        n = self.nq
+        if limits is None:
+            self.joint_low, self.joint_high = np.full(n, -np.inf), np.full(n, np.inf)
+        else:
+            self.joint_low = vector(limits[0], n, "joint_limits lower")
+            self.joint_high = vector(limits[1], n, "joint_limits upper")
+        if action_mode == "absolute":
+            self.action_space = spaces.Box(self.joint_low, self.joint_high, dtype=np.float64)
+        else:
+            self.action_space = spaces.Box(-max_joint_step, max_joint_step, shape=(n,),
+                                           dtype=np.float64)
+        self.observation_space = self._observation_space(
+            spaces.Box(self.joint_low, self.joint_high, dtype=np.float64))
+        home = robot.home_config
+        self.home_config = np.asarray(home if home is not None else robot.joint_values, np.float64)
+        self._target = self.home_config.copy()
+
+    def _target_observation(self):
+        return self._target.copy()
+
+    def _send(self, q):
+        clipped = np.clip(q, self.joint_low, self.joint_high)
+        self._target = clipped
+        self.robot.set_target_joint(clipped)
+        return bool(np.any(clipped != q))
+
+    def _reset_target(self, rng, target):
+        if target is not None:
+            self._send(vector(target, self.nq, "options['target']"))
+        else:
+            self._send(self.home_config + rng.uniform(-self.reset_noise, self.reset_noise,
+                                                      size=self.nq))
+        return self._target.copy()
+
+    def _apply(self, action):
+        return self._send(self._target + action if self.action_mode == "relative" else action)

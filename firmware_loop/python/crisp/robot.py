@@ -1,0 +1,373 @@
+"""The client of a robot run by `crisp run --dds` (or crisp.SimRobot), in the manner of
+the original crisp_py: read the arm's state, send targets, move with interpolation."""
+
+import time
+
+import numpy as np
+
+from . import _crisp
+from . import rotations
+from ._checks import positive, unit_quaternion, vector
+
+
+class RobotNotReadyError(TimeoutError):
+    """No robot answered on the namespace and domain within the timeout."""
+
+
+class Pose:
+    """An end-effector pose: position (m, base frame) and orientation (quaternion x, y, z, w)."""
+
+    __slots__ = ("position", "orientation")
+
+    def __init__(self, position, orientation=(0.0, 0.0, 0.0, 1.0)):
+        self.position = vector(position, 3, "position")
+        self.orientation = unit_quaternion(orientation, "orientation")
+
+    def copy(self):
+        return Pose(self.position, self.orientation)
+
+    def as_array(self):
+        """(x, y, z, qx, qy, qz, qw)."""
+        return np.concatenate([self.position, self.orientation])
+
+    @classmethod
+    def from_array(cls, values):
+        values = vector(values, 7, "pose")
+        return cls(values[:3], values[3:])
+
+    def distance(self, other):
+        """(position distance in m, rotation angle in rad) to another pose."""
+        return (float(np.linalg.norm(self.position - other.position)),
+                rotations.angle_between(self.orientation, other.orientation))
+
+    def __repr__(self):
+        p = ", ".join(f"{v:.4f}" for v in self.position)
+        q = ", ".join(f"{v:.4f}" for v in self.orientation)
+        return f"Pose(position=[{p}], orientation=[{q}])"
+
+
+def _target_pose(pose, position, orientation, current, name):
+    """The pose a set_target/move_to call means: a Pose, or a position (and orientation) with
+    whatever is not given kept from `current`."""
+    if pose is not None:
+        if position is not None or orientation is not None:
+            raise ValueError(f"{name}: give a pose, or position/orientation, not both")
+        if isinstance(pose, Pose):
+            return pose.copy()
+        try:
+            array = np.asarray(pose, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"{name}: pose must be a crisp.Pose or numbers, "
+                             f"got {pose!r}") from None
+        if array.shape == (3,):
+            return Pose(vector(array, 3, f"{name}: position"), current().orientation)
+        if array.shape == (7,):
+            return Pose(vector(array[:3], 3, f"{name}: position"),
+                        unit_quaternion(array[3:], f"{name}: orientation"))
+        raise ValueError(f"{name}: pose must be a crisp.Pose, a position of shape (3,) or "
+                         f"(x, y, z, qx, qy, qz, qw) of shape (7,), got shape {array.shape}")
+    if position is None and orientation is None:
+        raise ValueError(f"{name}: give a pose, a position or an orientation")
+    base = current() if position is None or orientation is None else None
+    return Pose(vector(position, 3, f"{name}: position") if position is not None else base.position,
+                unit_quaternion(orientation, f"{name}: orientation") if orientation is not None
+                else base.orientation)
+
+
+class Robot:
+    """A robot arm behind `crisp run --dds --namespace NS --domain N`.
+
+    Targets are published at once and then repeated at `repeat_rate` Hz until shutdown(),
+    as the original's timers do, so that the robot's watchdog (which holds the measured
+    pose when a target is silent for 0.5 s) keeps them. The state properties hold the
+    newest values received; they raise RuntimeError before the robot has answered.
+    """
+
+    def __init__(self, namespace="", domain=0, *, interface="", repeat_rate=50.0,
+                 home_config=None, joint_limits=None, robot=None):
+        """namespace, domain: as given to `crisp run --dds`. interface: empty for loopback
+        only (the default of crisp run), else the network interface. home_config: the joint
+        configuration home() goes to (default: the robot's preset if `robot` names one, else
+        the configuration seen when the client first connected). joint_limits: (lower, upper)
+        arrays, known from `robot` (e.g. "fr3") if given."""
+        self.namespace = str(namespace)
+        self.domain = int(domain)
+        if repeat_rate < 0 or not np.isfinite(repeat_rate):
+            raise ValueError(f"repeat_rate must be >= 0 Hz (0: no repeats), got {repeat_rate!r}")
+        self._info = _crisp.robot_info(robot) if robot is not None else None
+        self._client = _crisp.Client(self.namespace, self.domain, str(interface),
+                                     float(repeat_rate))
+        self._home_config = None if home_config is None else np.asarray(home_config, np.float64)
+        if self._home_config is None and self._info is not None:
+            self._home_config = np.asarray(self._info["home"])
+        self.joint_limits = None
+        if joint_limits is not None:
+            self.joint_limits = (np.asarray(joint_limits[0], np.float64),
+                                 np.asarray(joint_limits[1], np.float64))
+        elif self._info is not None:
+            self.joint_limits = (np.asarray(self._info["lower"]), np.asarray(self._info["upper"]))
+        self._home_pose = None
+        self._target_pose = None
+        self._target_joint = None
+        self._closed = False
+
+    # --- connection -------------------------------------------------------------------
+
+    def _where(self):
+        ns = f"namespace '{self.namespace}'" if self.namespace else "no namespace"
+        return f"{ns}, domain {self.domain}"
+
+    def is_ready(self):
+        return self._client.current_pose() is not None and self._client.joint_states() is not None
+
+    def wait_until_ready(self, timeout=10.0):
+        """Waits until the robot reads every target topic and its state has arrived; raises
+        RobotNotReadyError (a TimeoutError) after `timeout` seconds. Returns self."""
+        self._check_open()
+        timeout = positive(timeout, "timeout")
+        # In slices, so that Ctrl-C (handled between them) stops the wait.
+        deadline = time.monotonic() + timeout
+        ready = False
+        while not ready:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                break
+            ready = self._client.wait_for_robot(min(remaining, 0.2))
+        if not ready:
+            flags = (f" --namespace {self.namespace}" if self.namespace else "") + \
+                f" --domain {self.domain}"
+            raise RobotNotReadyError(
+                f"no robot answered within {timeout:g} s on {self._where()}: start one with "
+                f"`crisp run --robot fr3 --dds{flags}` (same namespace and domain; loopback "
+                f"unless --dds-interface), or use crisp.SimRobot()")
+        if self._home_pose is None:
+            self._home_pose = self.end_effector_pose
+            if self._home_config is None:
+                self._home_config = self.joint_values
+        return self
+
+    def shutdown(self):
+        """Stops repeating targets and leaves the robot (which then holds its pose)."""
+        if not self._closed:
+            self._client.close()
+            self._closed = True
+
+    close = shutdown
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.shutdown()
+
+    def __del__(self):
+        try:
+            self.shutdown()
+        except Exception:  # interpreter shutdown: nothing left to tell
+            pass
+
+    def _check_open(self):
+        if self._closed:
+            raise RuntimeError(f"the robot client ({self._where()}) was shut down")
+
+    # --- state --------------------------------------------------------------------------
+
+    def _state(self, value, what):
+        if value is None:
+            raise RuntimeError(f"no {what} received yet from the robot on {self._where()}: "
+                               "call wait_until_ready() first")
+        return value
+
+    @property
+    def end_effector_pose(self):
+        position, quaternion, _, _ = self._state(self._client.current_pose(), "current_pose")
+        return Pose(position, quaternion)
+
+    @property
+    def end_effector_twist(self):
+        """(vx, vy, vz, wx, wy, wz) in the base frame."""
+        linear, angular, _ = self._state(self._client.current_twist(), "current_twist")
+        return np.concatenate([linear, angular])
+
+    @property
+    def external_wrench(self):
+        """(fx, fy, fz, tx, ty, tz): the wrench on the end effector the robot estimates."""
+        force, torque, _ = self._state(self._client.external_wrench(), "external_wrench")
+        return np.concatenate([force, torque])
+
+    def _joints(self):
+        return self._state(self._client.joint_states(), "joint_states")
+
+    @property
+    def joint_names(self):
+        return list(self._joints()[0])
+
+    @property
+    def joint_values(self):
+        return self._joints()[1]
+
+    @property
+    def joint_velocities(self):
+        return self._joints()[2]
+
+    @property
+    def joint_efforts(self):
+        return self._joints()[3]
+
+    @property
+    def nq(self):
+        return len(self._joints()[1])
+
+    @property
+    def target_pose(self):
+        """The newest pose target this client set (None before the first)."""
+        return None if self._target_pose is None else self._target_pose.copy()
+
+    @property
+    def target_joint(self):
+        return None if self._target_joint is None else self._target_joint.copy()
+
+    @property
+    def home_pose(self):
+        return None if self._home_pose is None else self._home_pose.copy()
+
+    @property
+    def home_config(self):
+        return None if self._home_config is None else self._home_config.copy()
+
+    # --- targets ------------------------------------------------------------------------
+
+    def set_target(self, pose=None, *, position=None, orientation=None):
+        """Pose target: a crisp.Pose, or position (3,) and/or orientation (x, y, z, w); what
+        is not given is kept from the current end-effector pose."""
+        self._check_open()
+        target = _target_pose(pose, position, orientation, lambda: self.end_effector_pose,
+                              "set_target")
+        self._publish_pose(target)
+
+    def _publish_pose(self, target):
+        if not self._client.set_pose(target.position, target.orientation, ""):
+            raise RuntimeError(f"DDS refused the pose target on {self._where()}")
+        self._target_pose = target
+
+    def set_target_joint(self, q, velocity=None):
+        """Joint target (rad, the robot's joint order); velocity (rad/s) optional."""
+        self._check_open()
+        n = self.nq if self._client.joint_states() is not None else len(np.atleast_1d(q))
+        q = vector(q, n, "set_target_joint: q")
+        if self.joint_limits is not None:
+            lower, upper = self.joint_limits
+            outside = np.flatnonzero((q < lower) | (q > upper))
+            if outside.size:
+                i = int(outside[0])
+                raise ValueError(f"set_target_joint: q[{i}] = {q[i]:.4f} rad is outside the "
+                                 f"joint's limits [{lower[i]:.4f}, {upper[i]:.4f}]")
+        qd = [] if velocity is None else vector(velocity, n, "set_target_joint: velocity")
+        if not self._client.set_joint(q, qd, []):
+            raise RuntimeError(f"DDS refused the joint target on {self._where()}")
+        self._target_joint = q
+
+    def set_target_wrench(self, force=None, torque=None):
+        """Wrench target: force (N) and torque (Nm) in the base frame; a 6-vector as force."""
+        self._check_open()
+        if force is not None and torque is None and np.size(force) == 6:
+            wrench = vector(force, 6, "set_target_wrench: wrench")
+            force, torque = wrench[:3], wrench[3:]
+        force = np.zeros(3) if force is None else vector(force, 3, "set_target_wrench: force")
+        torque = np.zeros(3) if torque is None else vector(torque, 3, "set_target_wrench: torque")
+        if not self._client.set_wrench(force, torque, ""):
+            raise RuntimeError(f"DDS refused the wrench target on {self._where()}")
+
+    def set_stiffness(self, stiffness):
+        """Cartesian stiffness (x, y, z in N/m, rx, ry, rz in Nm/rad), each >= 0."""
+        self._check_open()
+        stiffness = vector(stiffness, 6, "set_stiffness: stiffness")
+        if np.any(stiffness < 0):
+            raise ValueError(f"set_stiffness: stiffness must be >= 0, got {stiffness.tolist()}")
+        if not self._client.set_stiffness(stiffness):
+            raise RuntimeError(f"DDS refused the stiffness target on {self._where()}")
+
+    set_target_stiffness = set_stiffness
+
+    # --- motions ------------------------------------------------------------------------
+
+    def move_to(self, pose=None, *, position=None, orientation=None, speed=0.05,
+                angular_speed=0.5, duration=None, rate=50.0):
+        """Streams targets from the current target (or pose) to `pose`: the position
+        linearly, the orientation by slerp, at `rate` Hz over `duration` seconds (default:
+        the longer of distance / speed and angle / angular_speed). Returns when the last
+        target is sent; the arm arrives shortly after (see wait_until_reached)."""
+        self._check_open()
+        goal = _target_pose(pose, position, orientation, lambda: self.end_effector_pose,
+                            "move_to")
+        rate = positive(rate, "rate")
+        start = self._target_pose if self._target_pose is not None else self.end_effector_pose
+        distance, angle = start.distance(goal)
+        if duration is None:
+            duration = max(distance / positive(speed, "speed"),
+                           angle / positive(angular_speed, "angular_speed"))
+        elif not (np.isfinite(duration) and duration >= 0):
+            raise ValueError(f"move_to: duration must be >= 0 s, got {duration!r}")
+        steps = max(1, int(np.ceil(duration * rate)))
+        begin = time.monotonic()
+        for k in range(1, steps + 1):
+            fraction = k / steps
+            self._publish_pose(Pose(start.position + fraction * (goal.position - start.position),
+                                    rotations.slerp(start.orientation, goal.orientation, fraction)))
+            # Absolute times: a late step does not delay the rest.
+            delay = begin + k / rate - time.monotonic()
+            if delay > 0 and k < steps:
+                time.sleep(delay)
+        self._publish_pose(goal)
+
+    def wait_until_reached(self, tolerance=0.002, angle_tolerance=0.02, timeout=5.0, settle=0.3):
+        """Waits until the end effector has stayed within tolerance (m, rad) of the pose
+        target for `settle` seconds (an impedance overshoots: passing through is not
+        arriving); returns the final (position error, angle error). Raises TimeoutError."""
+        if self._target_pose is None:
+            raise RuntimeError("wait_until_reached: no pose target set")
+        deadline = time.monotonic() + positive(timeout, "timeout")
+        inside_since = None
+        while True:
+            error = self.end_effector_pose.distance(self._target_pose)
+            now = time.monotonic()
+            if error[0] <= tolerance and error[1] <= angle_tolerance:
+                inside_since = now if inside_since is None else inside_since
+                if now - inside_since >= settle:
+                    return error
+            else:
+                inside_since = None
+            if now > deadline:
+                raise TimeoutError(f"the end effector did not settle within {tolerance * 1e3:g} mm "
+                                   f"and {angle_tolerance:g} rad of the target in {timeout:g} s "
+                                   f"(now {error[0] * 1e3:.1f} mm, {error[1]:.3f} rad)")
+            time.sleep(0.01)
+
+    def home(self, duration=None, speed=0.05, joint_speed=0.3, rate=50.0):
+        """Back home: the end-effector pose seen at the first connection (by linear and
+        slerp interpolation) and the home configuration as the joint target (the nullspace
+        target of Cartesian control, the target of joint control), both interpolated over
+        the same duration (default: by speed in m/s and joint_speed in rad/s)."""
+        self._check_open()
+        if self._home_pose is None:
+            self.wait_until_ready()
+        rate = positive(rate, "rate")
+        start_pose = self._target_pose if self._target_pose is not None else self.end_effector_pose
+        start_q = self.joint_values if self._target_joint is None else self._target_joint
+        goal_q = self._home_config
+        distance, angle = start_pose.distance(self._home_pose)
+        if duration is None:
+            duration = max(distance / positive(speed, "speed"), angle / 0.5,
+                           float(np.max(np.abs(goal_q - start_q))) / positive(joint_speed,
+                                                                              "joint_speed"))
+        steps = max(1, int(np.ceil(duration * rate)))
+        begin = time.monotonic()
+        for k in range(1, steps + 1):
+            fraction = k / steps
+            self.set_target_joint(start_q + fraction * (goal_q - start_q))
+            self._publish_pose(Pose(
+                start_pose.position + fraction * (self._home_pose.position - start_pose.position),
+                rotations.slerp(start_pose.orientation, self._home_pose.orientation, fraction)))
+            delay = begin + k / rate - time.monotonic()
+            if delay > 0 and k < steps:
+                time.sleep(delay)

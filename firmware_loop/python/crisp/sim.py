@@ -1,0 +1,101 @@
+"""An in-process simulated robot: the MuJoCo plant, the 1 kHz controller loop and the DDS
+bridge of `crisp run --dds`, started in this process on a namespace of its own, so that a
+crisp.Robot talks to it exactly as to a robot in another process."""
+
+import itertools
+import json
+import os
+from pathlib import Path
+
+from . import _crisp
+from .robot import Robot
+
+_instances = itertools.count()
+
+
+def _installed_data_dir():
+    """<prefix>/share/crisp next to an installed package (<prefix>/lib/python3*/*/crisp), when
+    neither CRISP_DATA_DIR nor the source tree the module was built from says otherwise."""
+    if os.environ.get("CRISP_DATA_DIR"):
+        return ""
+    candidate = Path(__file__).resolve().parent.parents[3] / "share" / "crisp"
+    return str(candidate) if (candidate / "robots").is_dir() else ""
+
+
+def robot_info(robot="fr3", data_dir=None):
+    """A shipped robot's joints, home configuration, joint limits and presets."""
+    return _crisp.robot_info(robot, data_dir if data_dir is not None else _installed_data_dir())
+
+
+class SimRobot:
+    """A simulated arm running in this process (real time, 1 kHz).
+
+        with crisp.SimRobot("fr3") as sim:
+            robot = sim.connect()
+            robot.move_to(position=robot.end_effector_pose.position + [0, 0, -0.05])
+
+    namespace and domain default to ones unique to this process and instance; preset is
+    one of the robot's controller presets (default cartesian_impedance; joint_impedance for
+    joint targets).
+    """
+
+    def __init__(self, robot="fr3", preset=None, *, namespace=None, domain=None, scene="none",
+                 payload=0.0, plant_friction=True, pose_rate=500.0, joint_rate=1000.0,
+                 data_dir=None, quiet=False):
+        instance = next(_instances)
+        self.namespace = namespace if namespace is not None else \
+            f"crisp_sim_{os.getpid()}_{instance}"
+        # Away from the domains the C++ tests pick (1 + (pid * 7 + k) % 200 for small k).
+        self.domain = int(domain) if domain is not None else \
+            1 + (os.getpid() * 13 + 101 + instance) % 200
+        self._native = _crisp.SimRobot(
+            robot, preset or "", self.namespace, self.domain, 1000.0, float(pose_rate),
+            float(joint_rate), scene, float(payload), bool(plant_friction),
+            data_dir if data_dir is not None else _installed_data_dir(), not quiet)
+        self.info = self._native.info
+        self._native.start()
+
+    def connect(self, timeout=10.0, **options):
+        """A crisp.Robot on this simulation, ready (wait_until_ready done)."""
+        options.setdefault("home_config", self.info["home"])
+        options.setdefault("joint_limits", (self.info["lower"], self.info["upper"]))
+        return Robot(self.namespace, self.domain, **options).wait_until_ready(timeout)
+
+    @property
+    def running(self):
+        return self._native.running
+
+    @property
+    def faulted(self):
+        """The loop is in its safe state (reasons in summary() after stop())."""
+        return self._native.faulted
+
+    @property
+    def time(self):
+        """Simulated seconds since start."""
+        return self._native.time
+
+    def summary(self):
+        """Ticks, time, and after stop() the faults and the DDS bridge's statistics."""
+        return json.loads(self._native.summary())
+
+    def stop(self):
+        self._native.stop()
+
+    close = stop
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.stop()
+
+
+def start_sim(robot="fr3", preset=None, timeout=10.0, **options):
+    """(sim, robot): a SimRobot and a ready crisp.Robot client on it."""
+    sim = SimRobot(robot, preset, **options)
+    try:
+        return sim, sim.connect(timeout)
+    except BaseException:
+        sim.stop()
+        raise

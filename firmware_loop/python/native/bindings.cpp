@@ -1,0 +1,323 @@
+// crisp._crisp: the C++ behind the Python package crisp. Thin on purpose: the client of
+// `crisp run --dds` (with a thread that repeats the newest targets, as the original
+// crisp_py's timers do, so that the loop's watchdog keeps them), the in-process simulated
+// robot, and the robots' descriptions. Checks of shapes and values, and the Python API
+// itself, live in the pure-Python package.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <array>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "crisp/dds/robot_client.hpp"
+#include "sim_robot.hpp"
+
+namespace py = pybind11;
+
+namespace crisp::python {
+namespace {
+
+using Array = py::array_t<double>;
+
+template <std::size_t N>
+Array toArray(const std::array<double, N>& values) {
+  Array result(N);
+  std::copy(values.begin(), values.end(), result.mutable_data());
+  return result;
+}
+
+Array toArray(const std::vector<double>& values) {
+  Array result(static_cast<py::ssize_t>(values.size()));
+  std::copy(values.begin(), values.end(), result.mutable_data());
+  return result;
+}
+
+double stampSeconds(const dds::Stamp& stamp) {
+  return static_cast<double>(dds::stampNanoseconds(stamp)) * 1e-9;
+}
+
+// The DDS client and its repeater. Every target set is published at once and then again at
+// repeat_rate_hz (refreshing its stamp) until cleared: the robot's watchdog holds the
+// measured pose when a target goes silent for longer than its timeout (0.5 s by default).
+class Client {
+ public:
+  Client(const dds::DdsConfig& config, double repeat_rate_hz)
+      : config_(config), client_(config), repeat_rate_hz_(repeat_rate_hz) {
+    if (repeat_rate_hz_ > 0.0) repeater_ = std::thread([this] { repeat(); });
+  }
+  ~Client() { close(); }
+
+  void close() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    if (repeater_.joinable()) repeater_.join();
+  }
+
+  bool setPose(const dds::PoseValue& pose) {
+    remember(pose_, pose);
+    return client_.setTargetPose(pose);
+  }
+  bool setJoint(const dds::JointStateValue& joints) {
+    remember(joints_, joints);
+    return client_.setTargetJoint(joints);
+  }
+  bool setWrench(const dds::WrenchValue& wrench) {
+    remember(wrench_, wrench);
+    return client_.setTargetWrench(wrench);
+  }
+  bool setStiffness(const std::array<double, 6>& stiffness) {
+    remember(stiffness_, stiffness);
+    return client_.setTargetStiffness(stiffness);
+  }
+  void clearTargets() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pose_.reset();
+    joints_.reset();
+    wrench_.reset();
+    stiffness_.reset();
+  }
+
+  dds::RobotClient& client() { return client_; }
+  const dds::DdsConfig& config() const { return config_; }
+  double repeatRate() const { return repeat_rate_hz_; }
+
+ private:
+  template <class Slot, class Value>
+  void remember(Slot& slot, const Value& value) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    slot = value;
+  }
+
+  void repeat() {
+    const auto period = std::chrono::duration<double>(1.0 / repeat_rate_hz_);
+    auto next = std::chrono::steady_clock::now();
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!stop_) {
+      next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+      if (wake_.wait_until(lock, next, [this] { return stop_; })) break;
+      // Copies, so that publishing runs without the lock the setters take.
+      std::optional<dds::PoseValue> pose = pose_;
+      std::optional<dds::JointStateValue> joints = joints_;
+      std::optional<dds::WrenchValue> wrench = wrench_;
+      std::optional<std::array<double, 6>> stiffness = stiffness_;
+      lock.unlock();
+      // The slots hold zero stamps: each publication is stamped now.
+      if (pose) client_.setTargetPose(*pose);
+      if (joints) client_.setTargetJoint(*joints);
+      if (wrench) client_.setTargetWrench(*wrench);
+      if (stiffness) client_.setTargetStiffness(*stiffness);
+      lock.lock();
+      const auto now = std::chrono::steady_clock::now();
+      if (next < now) next = now;  // late (a loaded machine): no burst to catch up
+    }
+  }
+
+  dds::DdsConfig config_;
+  dds::RobotClient client_;
+  double repeat_rate_hz_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false;
+  std::optional<dds::PoseValue> pose_;
+  std::optional<dds::JointStateValue> joints_;
+  std::optional<dds::WrenchValue> wrench_;
+  std::optional<std::array<double, 6>> stiffness_;
+  std::thread repeater_;
+};
+
+py::dict infoDict(const RobotInfo& info) {
+  py::dict d;
+  d["name"] = info.name;
+  d["joints"] = info.joints;
+  d["home"] = toArray(info.home);
+  d["lower"] = toArray(info.lower);
+  d["upper"] = toArray(info.upper);
+  d["base_frame"] = info.base_frame;
+  d["end_effector_frame"] = info.end_effector_frame;
+  d["presets"] = info.presets;
+  return d;
+}
+
+}  // namespace
+}  // namespace crisp::python
+
+PYBIND11_MODULE(_crisp, m) {
+  using namespace crisp;
+  using namespace crisp::python;
+  using Release = py::call_guard<py::gil_scoped_release>;
+  m.doc() = "crisp's native part: the DDS client and the in-process simulated robot";
+
+  py::class_<Client>(m, "Client")
+      .def(py::init([](const std::string& ns, int domain, const std::string& interface,
+                       double repeat_rate_hz) {
+             dds::DdsConfig config;
+             config.ns = ns;
+             config.domain = domain;
+             config.interface = interface;
+             dds::validateConfig(config);  // std::invalid_argument: ValueError
+             py::gil_scoped_release release;
+             return std::make_unique<Client>(config, repeat_rate_hz);
+           }),
+           py::arg("namespace"), py::arg("domain"), py::arg("interface"), py::arg("repeat_rate_hz"))
+      .def("close", &Client::close, Release())
+      .def(
+          "wait_for_robot",
+          [](Client& c, double timeout_s) { return c.client().waitForRobot(timeout_s); },
+          py::arg("timeout_s"), Release())
+      .def(
+          "set_pose",
+          [](Client& c, const std::array<double, 3>& position,
+             const std::array<double, 4>& quaternion, const std::string& frame_id) {
+            dds::PoseValue pose;
+            pose.position = position;
+            pose.quaternion = quaternion;
+            pose.frame_id = frame_id;
+            return c.setPose(pose);
+          },
+          py::arg("position"), py::arg("quaternion"), py::arg("frame_id"), Release())
+      .def(
+          "set_joint",
+          [](Client& c, const std::vector<double>& position, const std::vector<double>& velocity,
+             const std::vector<std::string>& names) {
+            dds::JointStateValue joints;
+            joints.position = position;
+            joints.velocity = velocity;
+            joints.name = names;
+            return c.setJoint(joints);
+          },
+          py::arg("position"), py::arg("velocity"), py::arg("names"), Release())
+      .def(
+          "set_wrench",
+          [](Client& c, const std::array<double, 3>& force, const std::array<double, 3>& torque,
+             const std::string& frame_id) {
+            dds::WrenchValue wrench;
+            wrench.force = force;
+            wrench.torque = torque;
+            wrench.frame_id = frame_id;
+            return c.setWrench(wrench);
+          },
+          py::arg("force"), py::arg("torque"), py::arg("frame_id"), Release())
+      .def("set_stiffness", &Client::setStiffness, py::arg("stiffness"), Release())
+      .def("clear_targets", &Client::clearTargets, Release())
+      .def("current_pose",
+           [](Client& c) -> py::object {
+             std::optional<dds::PoseValue> pose;
+             {
+               py::gil_scoped_release release;
+               pose = c.client().currentPose();
+             }
+             if (!pose) return py::none();
+             return py::make_tuple(toArray(pose->position), toArray(pose->quaternion),
+                                   stampSeconds(pose->stamp), pose->frame_id);
+           })
+      .def("current_twist",
+           [](Client& c) -> py::object {
+             std::optional<dds::TwistValue> twist;
+             {
+               py::gil_scoped_release release;
+               twist = c.client().currentTwist();
+             }
+             if (!twist) return py::none();
+             return py::make_tuple(toArray(twist->linear), toArray(twist->angular),
+                                   stampSeconds(twist->stamp));
+           })
+      .def("external_wrench",
+           [](Client& c) -> py::object {
+             std::optional<dds::WrenchValue> wrench;
+             {
+               py::gil_scoped_release release;
+               wrench = c.client().externalWrench();
+             }
+             if (!wrench) return py::none();
+             return py::make_tuple(toArray(wrench->force), toArray(wrench->torque),
+                                   stampSeconds(wrench->stamp));
+           })
+      .def("joint_states",
+           [](Client& c) -> py::object {
+             std::optional<dds::JointStateValue> joints;
+             {
+               py::gil_scoped_release release;
+               joints = c.client().jointStates();
+             }
+             if (!joints) return py::none();
+             return py::make_tuple(joints->name, toArray(joints->position),
+                                   toArray(joints->velocity), toArray(joints->effort),
+                                   stampSeconds(joints->stamp));
+           })
+      .def("counts",
+           [](Client& c) {
+             dds::ClientCounts counts;
+             {
+               py::gil_scoped_release release;
+               counts = c.client().counts();
+             }
+             py::dict d;
+             d["current_pose"] = counts.current_pose;
+             d["current_twist"] = counts.current_twist;
+             d["external_wrench"] = counts.external_wrench;
+             d["joint_states"] = counts.joint_states;
+             return d;
+           })
+      .def(
+          "target_pose_readers", [](Client& c) { return c.client().targetPoseReaders(); },
+          Release())
+      .def(
+          "joint_states_writers", [](Client& c) { return c.client().jointStatesWriters(); },
+          Release())
+      .def_property_readonly("namespace", [](const Client& c) { return c.config().ns; })
+      .def_property_readonly("domain", [](const Client& c) { return c.config().domain; })
+      .def_property_readonly("repeat_rate_hz", &Client::repeatRate);
+
+  py::class_<SimRobot>(m, "SimRobot")
+      .def(py::init([](const std::string& robot, const std::string& preset, const std::string& ns,
+                       int domain, double rate_hz, double pose_rate_hz, double joint_rate_hz,
+                       const std::string& scene, double payload, bool plant_friction,
+                       const std::string& data_dir, bool report_to_stderr) {
+             SimRobotOptions o;
+             o.robot = robot;
+             o.preset = preset;
+             o.ns = ns;
+             o.domain = domain;
+             o.rate_hz = rate_hz;
+             o.pose_rate_hz = pose_rate_hz;
+             o.joint_rate_hz = joint_rate_hz;
+             o.scene = scene;
+             o.payload = payload;
+             o.plant_friction = plant_friction;
+             o.data_dir = data_dir;
+             o.report_to_stderr = report_to_stderr;
+             py::gil_scoped_release release;
+             return std::make_unique<SimRobot>(o);
+           }),
+           py::arg("robot"), py::arg("preset"), py::arg("namespace"), py::arg("domain"),
+           py::arg("rate_hz"), py::arg("pose_rate_hz"), py::arg("joint_rate_hz"), py::arg("scene"),
+           py::arg("payload"), py::arg("plant_friction"), py::arg("data_dir"),
+           py::arg("report_to_stderr"))
+      .def("start", &SimRobot::start, Release())
+      .def("stop", &SimRobot::stop, Release())
+      .def_property_readonly("running", &SimRobot::running)
+      .def_property_readonly("faulted", &SimRobot::faulted)
+      .def_property_readonly("time", &SimRobot::time)
+      .def("summary", &SimRobot::summary)
+      .def_property_readonly("info", [](const SimRobot& s) { return infoDict(s.info()); });
+
+  m.def(
+      "robot_info",
+      [](const std::string& robot, const std::string& data_dir) {
+        RobotInfo info;
+        {
+          py::gil_scoped_release release;
+          info = robotInfo(robot, data_dir);
+        }
+        return infoDict(info);
+      },
+      py::arg("robot"), py::arg("data_dir") = "");
+}

@@ -1,0 +1,225 @@
+#include "crisp/record/episode_file.hpp"
+
+#include <hdf5.h>
+
+#include <functional>
+#include <stdexcept>
+#include <type_traits>
+
+namespace crisp::record {
+namespace {
+
+// The innermost message of HDF5's error stack (HDF5's own printing is turned off).
+std::string hdf5Error() {
+  std::string message;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned n, const H5E_error2_t* error, void* out) -> herr_t {
+        auto& text = *static_cast<std::string*>(out);
+        if (n == 0 && error->desc != nullptr) text = error->desc;
+        return 0;
+      },
+      &message);
+  H5Eclear2(H5E_DEFAULT);
+  return message.empty() ? "unknown HDF5 error" : message;
+}
+
+// Errors become exceptions with a message, on each thread that calls HDF5 (a thread-safe
+// HDF5 keeps the error settings per thread). And no library shutdown at exit: after a failed
+// H5Fclose (a full disk) HDF5 1.10's own shutdown crashes on the file it still holds.
+void prepareHdf5() {
+  static const bool once = [] {
+    H5dont_atexit();
+    return true;
+  }();
+  (void)once;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
+// An HDF5 id closed when it goes out of scope.
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  hid_t get() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+struct Failure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+void check(bool ok, const std::string& what) {
+  if (!ok) throw Failure(what + ": " + hdf5Error());
+}
+
+void writeScalarAttribute(hid_t object, const char* name, hid_t file_type, hid_t memory_type,
+                          const void* value) {
+  H5E_BEGIN_TRY { H5Adelete(object, name); }
+  H5E_END_TRY;
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  Handle attribute(H5Acreate2(object, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                   H5Aclose);
+  check(attribute.ok() && H5Awrite(attribute.get(), memory_type, value) >= 0,
+        std::string("attribute ") + name);
+}
+
+void writeInt(hid_t object, const char* name, std::int64_t value) {
+  writeScalarAttribute(object, name, H5T_STD_I64LE, H5T_NATIVE_INT64, &value);
+}
+
+void writeDouble(hid_t object, const char* name, double value) {
+  writeScalarAttribute(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value);
+}
+
+// A variable-length UTF-8 string, which h5py reads back as str (as robomimic writes it).
+void writeString(hid_t object, const char* name, const std::string& value) {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  const char* text = value.c_str();
+  writeScalarAttribute(object, name, type.get(), type.get(), &text);
+}
+
+// A (rows, columns) dataset (columns 0: one dimension) of the values from each sample.
+template <typename T>
+void writeColumns(hid_t group, const char* name, const std::vector<loop::TickRecord>& samples,
+                  int columns, const std::function<T(const loop::TickRecord&, int)>& value) {
+  const bool matrix = columns > 0;
+  const int width = matrix ? columns : 1;
+  std::vector<T> buffer;
+  buffer.reserve(samples.size() * static_cast<std::size_t>(width));
+  for (const loop::TickRecord& r : samples)
+    for (int c = 0; c < width; ++c) buffer.push_back(value(r, c));
+  const hsize_t dims[2] = {samples.size(), static_cast<hsize_t>(width)};
+  Handle space(H5Screate_simple(matrix ? 2 : 1, dims, nullptr), H5Sclose);
+  hid_t file_type = H5T_IEEE_F64LE, memory_type = H5T_NATIVE_DOUBLE;
+  if constexpr (std::is_same_v<T, std::uint8_t>) {
+    file_type = H5T_STD_U8LE;
+    memory_type = H5T_NATIVE_UINT8;
+  } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+    file_type = H5T_STD_U64LE;
+    memory_type = H5T_NATIVE_UINT64;
+  }
+  Handle dataset(
+      H5Dcreate2(group, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+      H5Dclose);
+  check(dataset.ok() && (buffer.empty() || H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL,
+                                                    H5P_DEFAULT, buffer.data()) >= 0),
+        std::string("dataset ") + name);
+}
+
+using Record = loop::TickRecord;
+void writeMatrix(hid_t group, const char* name, const std::vector<Record>& samples, int columns,
+                 const std::function<double(const Record&, int)>& value) {
+  writeColumns<double>(group, name, samples, columns, value);
+}
+
+}  // namespace
+
+const std::vector<std::string>& observationKeys() {
+  static const std::vector<std::string> keys = {
+      "joint_positions", "joint_velocities", "joint_torques", "joint_torques_commanded", "ee_pos",
+      "ee_quat",         "target_pos",       "target_quat",   "external_wrench"};
+  return keys;
+}
+
+EpisodeFile::EpisodeFile(const std::string& path, const std::string& env_args_json, int dof)
+    : path_(path), dof_(dof) {
+  prepareHdf5();
+  file_ = H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT);
+  if (file_ < 0)
+    throw std::runtime_error("cannot create the episode file " + path + ": " + hdf5Error());
+  try {
+    data_ = H5Gcreate2(file_, "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    check(data_ >= 0, "group data");
+    writeInt(data_, "total", 0);
+    writeString(data_, "env_args", env_args_json);
+    check(H5Fflush(file_, H5F_SCOPE_GLOBAL) >= 0, "flush");
+  } catch (const Failure& e) {
+    close();
+    throw std::runtime_error("cannot write the episode file " + path + ": " + e.what());
+  }
+}
+
+EpisodeFile::~EpisodeFile() {
+  try {
+    close();
+  } catch (...) {
+  }
+}
+
+std::string EpisodeFile::writeDemo(const std::vector<Record>& samples,
+                                   std::uint64_t samples_expected, double fps) {
+  prepareHdf5();
+  const std::string name = "demo_" + std::to_string(next_demo_++);
+  if (file_ < 0) throw std::runtime_error("the episode file " + path_ + " is closed");
+  try {
+    Handle demo(H5Gcreate2(data_, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    check(demo.ok(), "group " + name);
+    Handle obs(H5Gcreate2(demo.get(), "obs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    check(obs.ok(), "group obs");
+    const int n = dof_;
+    const hid_t o = obs.get();
+    writeMatrix(o, "joint_positions", samples, n, [](const Record& r, int i) { return r.q[i]; });
+    writeMatrix(o, "joint_velocities", samples, n, [](const Record& r, int i) { return r.qd[i]; });
+    writeMatrix(o, "joint_torques", samples, n, [](const Record& r, int i) { return r.tau[i]; });
+    writeMatrix(o, "joint_torques_commanded", samples, n,
+                [](const Record& r, int i) { return r.tau_cmd[i]; });
+    writeMatrix(o, "ee_pos", samples, 3, [](const Record& r, int i) { return r.ee_position[i]; });
+    writeMatrix(o, "ee_quat", samples, 4,
+                [](const Record& r, int i) { return r.ee_quaternion[i]; });
+    writeMatrix(o, "target_pos", samples, 3,
+                [](const Record& r, int i) { return r.target_position[i]; });
+    writeMatrix(o, "target_quat", samples, 4,
+                [](const Record& r, int i) { return r.target_quaternion[i]; });
+    writeMatrix(o, "external_wrench", samples, 6,
+                [](const Record& r, int i) { return r.external_wrench[i]; });
+    const hid_t d = demo.get();
+    writeMatrix(d, "actions", samples, 7, [](const Record& r, int i) {
+      return i < 3 ? r.target_position[i] : r.target_quaternion[i - 3];
+    });
+    writeMatrix(d, "rewards", samples, 0, [](const Record&, int) { return 0.0; });
+    const std::uint64_t last_tick = samples.empty() ? 0 : samples.back().tick;
+    writeColumns<std::uint8_t>(d, "dones", samples, 0, [last_tick](const Record& r, int) {
+      return static_cast<std::uint8_t>(r.tick == last_tick ? 1 : 0);
+    });
+    writeMatrix(d, "timestamps", samples, 0, [](const Record& r, int) { return r.t; });
+    writeColumns<std::uint64_t>(d, "ticks", samples, 0,
+                                [](const Record& r, int) { return r.tick; });
+    writeInt(d, "num_samples", static_cast<std::int64_t>(samples.size()));
+    writeInt(d, "samples_expected", static_cast<std::int64_t>(samples_expected));
+    writeInt(d, "start_tick", samples.empty() ? 0 : static_cast<std::int64_t>(samples[0].tick));
+    writeDouble(d, "fps", fps);
+    writeInt(data_, "total", static_cast<std::int64_t>(total_ + samples.size()));
+    check(H5Fflush(file_, H5F_SCOPE_GLOBAL) >= 0, "flush");
+  } catch (const Failure& e) {
+    H5E_BEGIN_TRY { H5Ldelete(data_, name.c_str(), H5P_DEFAULT); }  // no half-written demo
+    H5E_END_TRY;
+    throw std::runtime_error("writing " + name + " to " + path_ + " failed: " + e.what());
+  }
+  total_ += samples.size();
+  ++demos_;
+  return name;
+}
+
+void EpisodeFile::close() {
+  prepareHdf5();
+  if (data_ >= 0) H5Gclose(data_);
+  data_ = -1;
+  if (file_ < 0) return;
+  const herr_t closed = H5Fclose(file_);
+  file_ = -1;
+  if (closed < 0)
+    throw std::runtime_error("closing the episode file " + path_ + " failed: " + hdf5Error());
+}
+
+}  // namespace crisp::record

@@ -1,0 +1,43 @@
+# crisp controller preset: gravity compensation, Franka Research 3 (crisp-presets(5)).
+# Values: the original CRISP controllers' FR3 gravity compensation
+# (reference/crisp-controllers.md): every task gain 0 and nullspace stiffness 0, so the
+# arm floats and can be moved by hand; friction and Coriolis compensation on, so it moves
+# without the joints' felt resistance. use_gravity_compensation stays false because
+# Franka's firmware already holds the arm against gravity (crisp adding g(q) would double it).
+description: Gravity compensation (CRISP's FR3 values), the arm floats, for hand guiding
+task:
+  k_pos_x: 0.0
+  k_pos_y: 0.0
+  k_pos_z: 0.0
+  k_rot_x: 0.0
+  k_rot_y: 0.0
+  k_rot_z: 0.0
+  d_pos_x: 0.0
+  d_pos_y: 0.0
+  d_pos_z: 0.0
+  d_rot_x: 0.0
+  d_rot_y: 0.0
+  d_rot_z: 0.0
+use_operational_space: false
+nullspace:
+  stiffness: 0.0
+  damping: -1.0          # critical of 0: none
+  projector_type: kinematic
+  max_tau: 5.0
+joint_limit_repulsion:
+  enabled: false         # Franka's firmware stops the arm at its joint limits
+use_gravity_compensation: false
+use_coriolis_compensation: true
+use_friction: true
+# Gaz et al. 2019 sigmoid friction (also the original's FR3 defaults).
+friction:
+  fp1: [0.54615, 0.87224, 0.64068, 1.2794, 0.83904, 0.30301, 0.56489]
+  fp2: [5.1181, 9.0657, 10.136, 5.5903, 8.3469, 17.133, 10.336]
+  fp3: [0.039533, 0.025882, -0.04607, 0.036194, 0.026226, -0.021047, 0.0035526]
+filter:
+  target_pose: 0.1
+  q: 1.0
+  dq: 1.0
+  output_torque: 1.0
+limit_torques: true
+max_delta_tau: 0.5       # Nm per 1 ms tick; libfranka's hard limit is 1

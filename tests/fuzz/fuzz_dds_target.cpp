@@ -1,0 +1,192 @@
+// DDS target messages as the bridge of `crisp run --dds` converts them: the generated C
+// structs (what Cyclone hands the reader) built from the input, then ros_values' toValue()
+// and target_validation's checks, then the loop's mailboxes, as RobotBridge::takeTargets
+// does. Whatever validation admits, the loop must accept (finite, the robot's sizes).
+//
+// Input: messages one after another, each a topic byte (% 4: 0 target_pose, 1
+// target_joint, 2 target_wrench, 3 target_stiffness) and its fields in IDL order, in the
+// encoding of fuzz_support.hpp's ByteReader: integers and doubles little-endian as they are,
+// a string as a length byte and its bytes (length 255: a null pointer), a sequence as a
+// count byte (% 16; 15: a null buffer) and its elements. A joint name whose length byte is
+// 254 is the model's joint (next byte % dof), so valid names are one byte away.
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "crisp/dds/message_types.hpp"
+#include "crisp/dds/ros_values.hpp"
+#include "crisp/dds/target_validation.hpp"
+#include "crisp/loop/backend.hpp"
+#include "crisp/loop/control_law.hpp"
+#include "crisp/loop/control_loop.hpp"
+#include "fuzz_support.hpp"
+#include "idle_loop.hpp"
+
+namespace {
+
+using namespace crisp::dds;
+
+// Owns what the C structs point into for one message.
+class Arena {
+ public:
+  char* string(crisp::fuzz::ByteReader& in) {
+    const std::uint8_t length = in.byte();
+    if (length == 255) return nullptr;
+    std::string text;
+    if (length == 254) {
+      const crisp::Model& model = crisp::fuzz::fr3Model();
+      text = model.joints[in.byte() % model.dof()].name;
+    } else {
+      for (int i = 0; i < length && in.remaining() > 0; ++i)
+        text.push_back(static_cast<char>(in.byte()));
+    }
+    strings_.push_back(text);  // NUL-terminated by std::string, as Cyclone's are
+    return strings_.back().data();
+  }
+
+  dds_sequence_double doubles(crisp::fuzz::ByteReader& in) {
+    dds_sequence_double sequence{};
+    const int count = in.byte() % 16;
+    if (count == 15) return sequence;  // _buffer null, _length 0
+    doubles_.emplace_back();
+    for (int i = 0; i < count; ++i) doubles_.back().push_back(in.number());
+    sequence._maximum = sequence._length = static_cast<std::uint32_t>(count);
+    sequence._buffer = doubles_.back().data();
+    return sequence;
+  }
+
+  dds_sequence_string strings(crisp::fuzz::ByteReader& in) {
+    dds_sequence_string sequence{};
+    const int count = in.byte() % 16;
+    if (count == 15) return sequence;
+    pointers_.emplace_back();
+    for (int i = 0; i < count; ++i) pointers_.back().push_back(string(in));
+    sequence._maximum = sequence._length = static_cast<std::uint32_t>(count);
+    sequence._buffer = pointers_.back().data();
+    return sequence;
+  }
+
+  std::vector<std_msgs_msg_dds__MultiArrayDimension_>& dimensions() {
+    dimensions_.emplace_back();
+    return dimensions_.back();
+  }
+
+ private:
+  std::deque<std::string> strings_;
+  std::deque<std::vector<double>> doubles_;
+  std::deque<std::vector<char*>> pointers_;
+  std::deque<std::vector<std_msgs_msg_dds__MultiArrayDimension_>> dimensions_;
+};
+
+void header(crisp::fuzz::ByteReader& in, Arena& arena, std_msgs_msg_dds__Header_& out) {
+  out.stamp.sec = in.integral<std::int32_t>();
+  out.stamp.nanosec = in.integral<std::uint32_t>();
+  out.frame_id = arena.string(in);
+}
+
+void vector3(crisp::fuzz::ByteReader& in, geometry_msgs_msg_dds__Vector3_& out) {
+  out.x = in.number();
+  out.y = in.number();
+  out.z = in.number();
+}
+
+void checkStamp(const Stamp& stamp) {
+  // The bridge's latency measurement: the distance of a stamp from now, in ns.
+  const std::int64_t ns = stampNanoseconds(stamp);
+  const std::int64_t taken = stampNanoseconds(stampNow());
+  CRISP_FUZZ_CHECK(std::llabs(taken - ns) >= 0);
+}
+
+void pose(crisp::fuzz::ByteReader& in, Arena& arena, crisp::loop::ControlLoop& loop) {
+  PoseStampedMsg message{};
+  header(in, arena, message.header);
+  message.pose.position.x = in.number();
+  message.pose.position.y = in.number();
+  message.pose.position.z = in.number();
+  message.pose.orientation.x = in.number();
+  message.pose.orientation.y = in.number();
+  message.pose.orientation.z = in.number();
+  message.pose.orientation.w = in.number();
+  const PoseValue value = toValue(message);
+  crisp::Transform target;
+  if (poseTarget(value, target) != InvalidReason::kNone) return;
+  const crisp::Matrix3d r = target.rotation;
+  CRISP_FUZZ_CHECK((r * r.transpose() - crisp::Matrix3d::Identity()).norm() < 1e-9);
+  CRISP_FUZZ_CHECK(loop.publishPose(target));
+  checkStamp(value.stamp);
+}
+
+void joint(crisp::fuzz::ByteReader& in, Arena& arena, crisp::loop::ControlLoop& loop) {
+  JointStateMsg message{};
+  header(in, arena, message.header);
+  message.name = arena.strings(in);
+  message.position = arena.doubles(in);
+  message.velocity = arena.doubles(in);
+  message.effort = arena.doubles(in);
+  const crisp::Model& model = crisp::fuzz::fr3Model();
+  crisp::loop::JointTarget target;
+  if (jointTarget(toValue(message), model, target) != InvalidReason::kNone) return;
+  CRISP_FUZZ_CHECK(target.q.size() == model.dof() && target.q.allFinite());
+  CRISP_FUZZ_CHECK(target.qd.size() == 0 || target.qd.size() == model.dof());
+  CRISP_FUZZ_CHECK(loop.publishJoint(target));
+}
+
+void wrench(crisp::fuzz::ByteReader& in, Arena& arena, crisp::loop::ControlLoop& loop) {
+  WrenchStampedMsg message{};
+  header(in, arena, message.header);
+  vector3(in, message.wrench.force);
+  vector3(in, message.wrench.torque);
+  crisp::Vector6 target;
+  if (wrenchTarget(toValue(message), target) != InvalidReason::kNone) return;
+  CRISP_FUZZ_CHECK(loop.publishWrench(target));
+}
+
+void stiffness(crisp::fuzz::ByteReader& in, Arena& arena, crisp::loop::ControlLoop& loop) {
+  Float64MultiArrayMsg message{};
+  const int dimensions = in.byte() % 4;
+  auto& dims = arena.dimensions();
+  for (int i = 0; i < dimensions; ++i) {
+    std_msgs_msg_dds__MultiArrayDimension_ dimension{};
+    dimension.label = arena.string(in);
+    dimension.size = in.integral<std::uint32_t>();
+    dimension.stride = in.integral<std::uint32_t>();
+    dims.push_back(dimension);
+  }
+  message.layout.dim._maximum = message.layout.dim._length = static_cast<std::uint32_t>(dimensions);
+  message.layout.dim._buffer = dims.empty() ? nullptr : dims.data();
+  message.layout.data_offset = in.integral<std::uint32_t>();
+  message.data = arena.doubles(in);
+  crisp::Vector6 target;
+  if (stiffnessTarget(toValue(message), target) != InvalidReason::kNone) return;
+  CRISP_FUZZ_CHECK(target.allFinite() && target.minCoeff() >= 0.0);
+  CRISP_FUZZ_CHECK(loop.publishStiffness(target));
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static auto* fixture = new crisp::fuzz::IdleLoop(
+      crisp::fuzz::fr3Model());  // never destroyed: no thread to join at exit
+  crisp::fuzz::ByteReader in(data, size);
+  Arena arena;
+  for (int message = 0; message < 64 && in.remaining() > 0; ++message) {
+    switch (in.byte() % 4) {
+      case 0:
+        pose(in, arena, fixture->loop);
+        break;
+      case 1:
+        joint(in, arena, fixture->loop);
+        break;
+      case 2:
+        wrench(in, arena, fixture->loop);
+        break;
+      default:
+        stiffness(in, arena, fixture->loop);
+        break;
+    }
+  }
+  return 0;
+}

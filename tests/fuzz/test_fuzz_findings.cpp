@@ -1,0 +1,120 @@
+// What the fuzz targets found, as the errors users see: each crasher's input kind now
+// fails with a message that names the file, the line and what was expected.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "crisp/loop/target_stream.hpp"
+#include "crisp/model/urdf_loader.hpp"
+#include "crisp/presets/presets.hpp"
+#include "fuzz_support.hpp"
+#include "idle_loop.hpp"
+
+namespace crisp {
+namespace {
+
+std::string urdfError(const std::string& xml) {
+  try {
+    parseUrdfModel(xml, "arm.urdf", "", "tcp");
+  } catch (const ModelError& error) {
+    return error.what();
+  }
+  return "(no error)";
+}
+
+const char* kLinks =
+    "<link name='base'/><link name='l1'/><link name='l2'/>"
+    "<link name='tcp'><inertial><mass value='1'/>"
+    "<inertia ixx='0.1' ixy='0' ixz='0' iyy='0.1' iyz='0' izz='0.1'/></inertial></link>";
+
+// fuzz_urdf: a joint whose parent is its child hung the loader (urdfdom accepts it and the
+// walk from the end effector to the base never ended); a loop of joints leaked the model.
+TEST(FuzzFindings, UrdfJointFromALinkToItself) {
+  const std::string error = urdfError(
+      std::string("<robot name='r'>\n") + kLinks +
+      "\n<joint name='j' type='revolute'><parent link='l2'/><child link='l2'/></joint></robot>");
+  EXPECT_EQ(error,
+            "arm.urdf:3: joint 'j': its parent and child are the same link 'l2'; the joints of "
+            "a URDF form a tree");
+}
+
+TEST(FuzzFindings, UrdfLoopOfJoints) {
+  const std::string error =
+      urdfError(std::string("<robot name='r'>") + kLinks +
+                "\n<joint name='a' type='fixed'><parent link='l1'/><child link='l2'/></joint>"
+                "\n<joint name='b' type='fixed'><parent link='l2'/><child link='l1'/></joint>"
+                "</robot>");
+  EXPECT_NE(error.find("arm.urdf:"), std::string::npos) << error;
+  EXPECT_NE(error.find("the joints form a loop through link"), std::string::npos) << error;
+}
+
+TEST(FuzzFindings, UrdfLinkWithTwoParents) {
+  const std::string error =
+      urdfError(std::string("<robot name='r'>") + kLinks +
+                "\n<joint name='a' type='fixed'><parent link='base'/><child link='tcp'/></joint>"
+                "\n<joint name='b' type='fixed'><parent link='l1'/><child link='tcp'/></joint>"
+                "</robot>");
+  EXPECT_EQ(error,
+            "arm.urdf:3: joint 'b': link 'tcp' is already the child of joint 'a' (line 2); a "
+            "link has one parent joint");
+}
+
+// fuzz_urdf: elements nested 100000 deep overflowed the stack in tinyxml's recursive parser.
+TEST(FuzzFindings, UrdfNestedTooDeep) {
+  std::string xml = "<robot name='r'>\n";
+  for (int i = 0; i < 100000; ++i) xml += "<a>";
+  for (int i = 0; i < 100000; ++i) xml += "</a>";
+  xml += "</robot>";
+  EXPECT_EQ(urdfError(xml), "arm.urdf:2: elements nested deeper than 64 levels; not a URDF");
+}
+
+// fuzz_urdf: a UTF-8 character cut off at the end of the file made tinyxml read past it.
+TEST(FuzzFindings, UrdfTruncatedUtf8) {
+  EXPECT_EQ(urdfError("<robot name='r'>\n<link name='\xC3\xA9'/>\n<r>&\xE0\xA0"),
+            "arm.urdf:3: not valid UTF-8 (byte 40); a URDF is UTF-8 text");
+}
+
+// fuzz_preset: yaml-cpp 0.7 never returned from a document starting with ',' (it allocated
+// until memory ran out); a ',' cannot start a value in block context.
+TEST(FuzzFindings, PresetCommaStartingAValue) {
+  const Model& model = fuzz::fr3Model();
+  for (const char* text : {",", "# a comment\n,", "task:\n  k_pos_x: 600\n---\n,", "&a ,", "[1], x",
+                           "'x',", "{a: 1},"}) {
+    try {
+      presets::loadPresetText(text, "preset.yaml", model);
+      ADD_FAILURE() << "no error for '" << text << "'";
+    } catch (const presets::PresetError& error) {
+      const std::string message = error.what();
+      EXPECT_EQ(message.rfind("preset.yaml:", 0), 0u) << message;
+      EXPECT_NE(message.find(": a ',' cannot start a value outside [ ] or { }; quote it"),
+                std::string::npos)
+          << message;
+    }
+  }
+  // A ',' inside a plain scalar, a quoted one, in a flow list or a block scalar is text.
+  const presets::LoadedPreset loaded = presets::loadPresetText(
+      "description: soft, slow\ntask: {k_pos_x: 600, k_pos_y: 600}\n"
+      "nullspace.weights: [1, 1, 1, 1, 1, 1, 1]\nlog: {note: ','}\n",
+      "preset.yaml", model);
+  EXPECT_EQ(loaded.description, "soft, slow");
+  presets::LoadedPreset preset = loaded;
+  EXPECT_THROW(presets::setParameter(preset, "task.k_pos_x", ",", model), presets::PresetError);
+}
+
+// fuzz_target_jsonl: a line nested 100000 deep overflowed the stack (nlohmann's dump of the
+// parameter value, then yaml-cpp).
+TEST(FuzzFindings, TargetLineNestedTooDeep) {
+  fuzz::IdleLoop idle(fuzz::fr3Model());
+  loop::TargetStream stream(-1, "stdin", idle.loop,
+                            [](const std::string&, const std::string&) { return std::string(); });
+  std::string line = "{\"parameters\": {\"task.k_pos_x\": ";
+  for (int i = 0; i < 100000; ++i) line += "[";
+  for (int i = 0; i < 100000; ++i) line += "]";
+  line += "}}";
+  const std::string error = stream.handleLine(line, 3);
+  EXPECT_EQ(error, "stdin:3: JSON nested deeper than 16 levels");
+  EXPECT_EQ(stream.handleLine("{\"parameters\": {\"task\": {\"k_pos_x\": 600}}}", 4), "");
+}
+
+}  // namespace
+}  // namespace crisp

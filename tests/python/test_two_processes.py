@@ -1,0 +1,87 @@
+"""Two processes on loopback: `crisp run --robot fr3 --dds` (the MuJoCo plant, started here)
+and this script as its Python client. The client moves the arm with set_target and move_to
+and reads the state back; the robot's summary confirms what it accepted. Discovery on a
+loaded machine can take seconds: generous timeouts, assertions on outcomes only."""
+
+import json
+import os
+import signal
+import subprocess
+import unittest
+
+import numpy as np
+
+import crisp
+from crisp import rotations
+
+CRISP_BINARY = os.environ.get("CRISP_BINARY", "crisp")
+DISCOVERY_TIMEOUT = 60.0
+POSITION_TOLERANCE = 0.002  # m
+ANGLE_TOLERANCE = 0.02  # rad
+
+
+def isolated(offset):
+    """A namespace of this process and a domain away from the other tests' (as the C++ test
+    test_dds_run, by pid)."""
+    return f"py_{os.getpid()}_{offset}", 1 + (os.getpid() * 11 + 53 + offset) % 200
+
+
+class TwoProcesses(unittest.TestCase):
+    def start_robot(self, namespace, domain, duration=40.0, extra=()):
+        command = [CRISP_BINARY, "run", "--robot", "fr3", "--dds", "--namespace", namespace,
+                   "--domain", str(domain), "--duration", str(duration), "--json", "--no-status",
+                   *extra]
+        run = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.addCleanup(lambda: run.poll() is None and run.kill())
+        return run
+
+    def finish(self, run):
+        """Stops `crisp run` as Ctrl-C would; its JSON summary."""
+        run.send_signal(signal.SIGINT)
+        out, err = run.communicate(timeout=30)
+        self.assertEqual(run.returncode, 0, err)
+        return json.loads(out)
+
+    def test_set_target_and_move_to_reach_the_target(self):
+        namespace, domain = isolated(0)
+        run = self.start_robot(namespace, domain)
+        robot = crisp.Robot(namespace, domain, robot="fr3")
+        robot.wait_until_ready(DISCOVERY_TIMEOUT)
+        self.assertIsNone(run.poll(), "crisp run ended early")
+
+        self.assertEqual(robot.joint_names, [f"fr3_joint{i}" for i in range(1, 8)])
+        np.testing.assert_allclose(robot.joint_values, crisp.robot_info("fr3")["home"], atol=0.02)
+        start = robot.end_effector_pose
+
+        # set_target: a step of the position, held by the client's repeats.
+        step = start.position + [0.05, 0.0, -0.03]
+        robot.set_target(position=step)
+        robot.wait_until_reached(POSITION_TOLERANCE, ANGLE_TOLERANCE, timeout=10.0, settle=0.5)
+        error = np.linalg.norm(robot.end_effector_pose.position - step)
+        print(f"set_target over DDS: settled {error * 1e3:.2f} mm from the target")
+        self.assertLess(error, POSITION_TOLERANCE)
+
+        # move_to: interpolated position and orientation.
+        turn = rotations.from_rotation_vector([0.1, 0.0, -0.1])
+        goal = crisp.Pose(step + [-0.03, 0.04, 0.05], rotations.multiply(turn, start.orientation))
+        robot.move_to(goal, duration=1.0)
+        robot.wait_until_reached(POSITION_TOLERANCE, ANGLE_TOLERANCE, timeout=10.0, settle=0.5)
+        position_error, angle_error = robot.end_effector_pose.distance(goal)
+        print(f"move_to over DDS: settled {position_error * 1e3:.2f} mm, {angle_error:.4f} rad "
+              "from the goal")
+        self.assertLess(position_error, POSITION_TOLERANCE)
+        self.assertLess(angle_error, ANGLE_TOLERANCE)
+        # At rest there: the joint velocities the robot reports are small.
+        self.assertLess(np.max(np.abs(robot.joint_velocities)), 0.05)
+        summary = self.finish(run)  # before shutdown(): the targets never went silent
+        robot.shutdown()
+        pose = summary["dds"]["targets"][f"rt/{namespace}/target_pose"]
+        self.assertGreater(pose["accepted"], 50)  # move_to's stream and the repeats
+        self.assertEqual(pose["invalid"], 0)
+        self.assertEqual(pose["max_publishers"], 1)
+        self.assertEqual(summary["faults"], [])
+        self.assertEqual(summary["watchdog"]["pose"], 0, "the pose target went silent")
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,83 @@
+"""Reads an episode file of crisp record with h5py and checks the robomimic layout.
+
+usage: check_episodes.py FILE --demos demo_0:30,demo_1:15 --fps 30 --rate 1000 --dof 7
+       --robot fr3 --preset cartesian_impedance
+
+Prints one line per demo and "ok"; an assertion error (exit 1) says what differs.
+"""
+import argparse
+import json
+import sys
+
+import h5py
+import numpy as np
+
+parser = argparse.ArgumentParser()
+parser.add_argument("file")
+parser.add_argument("--demos", required=True, help="NAME:SAMPLES,... exactly the demos expected")
+parser.add_argument("--fps", type=float, required=True)
+parser.add_argument("--rate", type=float, required=True)
+parser.add_argument("--dof", type=int, required=True)
+parser.add_argument("--robot", required=True)
+parser.add_argument("--preset", required=True)
+args = parser.parse_args()
+
+expected = {}
+for item in args.demos.split(","):
+    name, samples = item.split(":")
+    expected[name] = int(samples)
+
+OBS = {  # key: width (0: one per joint)
+    "joint_positions": 0, "joint_velocities": 0, "joint_torques": 0,
+    "joint_torques_commanded": 0, "ee_pos": 3, "ee_quat": 4, "target_pos": 3,
+    "target_quat": 4, "external_wrench": 6,
+}
+
+with h5py.File(args.file, "r") as f:
+    data = f["data"]
+    assert sorted(data.keys()) == sorted(expected), f"demos {sorted(data.keys())}, expected {sorted(expected)}"
+    env = json.loads(data.attrs["env_args"])
+    kwargs = env["env_kwargs"]
+    assert env["type"] == "crisp" and env["env_name"] == "crisp/" + args.robot, env
+    assert kwargs["robot"] == args.robot, kwargs["robot"]
+    assert kwargs["preset"] == args.preset, kwargs["preset"]
+    assert kwargs["fps"] == args.fps and kwargs["rate_hz"] == args.rate, kwargs
+    assert isinstance(kwargs["controller"], dict) and kwargs["controller"], "no controller parameters"
+    assert sorted(kwargs["obs_keys"]) == sorted(OBS), kwargs["obs_keys"]
+    total = 0
+    for name, samples in expected.items():
+        demo = data[name]
+        n = int(demo.attrs["num_samples"])
+        assert n == samples, f"{name}: num_samples {n}, expected {samples}"
+        assert int(demo.attrs["samples_expected"]) == n, f"{name}: samples lost"
+        assert float(demo.attrs["fps"]) == args.fps
+        assert sorted(demo["obs"].keys()) == sorted(OBS), sorted(demo["obs"].keys())
+        for key, width in OBS.items():
+            d = demo["obs"][key]
+            shape = (n, width or args.dof)
+            assert d.shape == shape and d.dtype == np.float64, f"{name}/obs/{key}: {d.shape} {d.dtype}, expected {shape} float64"
+            assert np.all(np.isfinite(d[()])), f"{name}/obs/{key} not finite"
+        actions = demo["actions"][()]
+        assert actions.shape == (n, 7) and actions.dtype == np.float64, actions.shape
+        # The action is the commanded target pose at that sample.
+        target = np.hstack([demo["obs"]["target_pos"][()], demo["obs"]["target_quat"][()]])
+        assert np.array_equal(actions, target), "actions differ from the target pose"
+        assert np.allclose(np.linalg.norm(actions[:, 3:], axis=1), 1.0, atol=1e-9), "quaternions not unit"
+        assert demo["rewards"].shape == (n,) and demo["dones"].dtype == np.uint8
+        dones = demo["dones"][()]
+        assert dones[-1] == 1 and dones[:-1].sum() == 0, "dones"
+        t = demo["timestamps"][()]
+        ticks = demo["ticks"][()]
+        assert t.shape == (n,) and ticks.dtype == np.uint64
+        dt = np.diff(t)
+        # Samples are the ticks nearest to k / fps: spacing 1/fps within one loop period.
+        assert np.all(dt > 0), "timestamps not increasing"
+        assert np.all(np.abs(dt - 1.0 / args.fps) <= 1.0 / args.rate + 1e-9), f"spacing {dt.min()}..{dt.max()}"
+        assert np.allclose(t, ticks / args.rate), "timestamps are not tick / rate"
+        # No sample skipped: the span of the ticks holds exactly n samples.
+        span = (ticks[-1] - ticks[0]) / args.rate
+        assert round(span * args.fps) == n - 1, f"{name}: {n} samples over {span} s"
+        total += n
+        print(f"{name}: {n} samples, t {t[0]:.3f}..{t[-1]:.3f} s, obs {len(OBS)} keys, actions {actions.shape}")
+    assert int(data.attrs["total"]) == total, f"total {data.attrs['total']}, expected {total}"
+print("ok")
