@@ -20,7 +20,7 @@ if(CRISP_CAN_SOURCES)
   add_library(crisp_can ${CRISP_CAN_SOURCES})
   add_library(crisp::can ALIAS crisp_can)
   target_include_directories(crisp_can PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-  target_link_libraries(crisp_can PUBLIC crisp::backend Threads::Threads PRIVATE yaml-cpp)
+  target_link_libraries(crisp_can PUBLIC crisp::backend Threads::Threads PRIVATE crisp::presets yaml-cpp)
 endif()
 
 # Teleoperation: the leader/follower coupling of `crisp teleop` (bridge, feedback law,

@@ -168,6 +168,20 @@ TEST(Cli, BrokenDescriptionExitsOneNamingTheFile) {
   EXPECT_NE(frame.out.find("unknown frame 'tool0'"), std::string::npos) << frame.out;
 }
 
+// yaml-cpp 0.7 never returns on a ',' starting a block value (found by tests/fuzz): the robot
+// preset reader checks first, so a typo gives an error with the line instead of a hang.
+TEST(Cli, RobotPresetWithACommaStartingAValueExitsOneNamingTheLine) {
+  const std::filesystem::path data = std::filesystem::path(testing::TempDir()) / "comma_data";
+  std::filesystem::create_directories(data / "robots" / "typo");
+  std::ofstream((data / "robots" / "typo" / "typo.yaml").string())
+      << "name: typo\nurdf: typo.urdf\n, mjcf: typo.xml\n";
+  const CommandResult run = crisp("--data-dir " + data.string() + " info --robot typo");
+  EXPECT_EQ(run.exit_code, 1) << run.out;
+  EXPECT_NE(run.out.find("typo.yaml:3: a ',' cannot start a value outside [ ] or { }"),
+            std::string::npos)
+      << run.out;
+}
+
 TEST(Cli, VersionNamesTheCommit) {
   const CommandResult run = crisp("--version");
   EXPECT_EQ(run.exit_code, 0);

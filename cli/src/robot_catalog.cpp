@@ -6,10 +6,13 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "command.hpp"
 #include "crisp/model/urdf_loader.hpp"
+#include "crisp/presets/yaml_text_check.hpp"
 
 namespace fs = std::filesystem;
 
@@ -100,9 +103,16 @@ RobotDescription loadRobotPreset(const std::string& name) {
                      "; for your own robot use --urdf FILE --ee FRAME");
   }
   const std::string file = preset.string();
+  std::ifstream stream(file, std::ios::binary);
+  if (!stream) throw std::runtime_error(file + ": cannot read the robot preset");
+  std::ostringstream text;
+  text << stream.rdbuf();
+  if (const int line = presets::blockCommaLine(text.str()); line > 0)
+    throw std::runtime_error(file + ":" + std::to_string(line) + ": " +
+                             presets::kBlockCommaMessage);
   YAML::Node root;
   try {
-    root = YAML::LoadFile(file);
+    root = YAML::Load(text.str());
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }

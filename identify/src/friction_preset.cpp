@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "crisp/presets/yaml_text_check.hpp"
+
 namespace crisp::identify {
 namespace {
 
@@ -46,6 +48,8 @@ void collect(const YAML::Node& node, const std::string& path, std::vector<Candid
 }
 
 YAML::Node loadYaml(const std::string& text, const std::string& source) {
+  if (const int line = presets::blockCommaLine(text); line > 0)
+    throw FrictionPresetError(fmt::format("{}:{}: {}", source, line, presets::kBlockCommaMessage));
   try {
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {
@@ -165,9 +169,9 @@ std::vector<JointFriction> readFrictionPreset(const std::string& path, int dof) 
 bool hasFrictionPreset(const std::string& path) {
   try {
     std::vector<Candidate> candidates;
-    collect(YAML::LoadFile(path), "", candidates);
+    collect(loadYaml(readFile(path), path), "", candidates);
     return !candidates.empty();
-  } catch (const YAML::Exception&) {
+  } catch (const FrictionPresetError&) {  // unreadable or not YAML: not a friction preset
     return false;
   }
 }

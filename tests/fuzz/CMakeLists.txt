@@ -68,7 +68,8 @@ endforeach()
 
 # What the fuzzers found, as the error messages users get (GoogleTest, label unit).
 add_executable(test_fuzz_findings test_fuzz_findings.cpp)
-target_link_libraries(test_fuzz_findings PRIVATE GTest::gtest_main crisp::loop crisp::presets)
+target_link_libraries(test_fuzz_findings PRIVATE GTest::gtest_main crisp::loop crisp::presets
+                                                 crisp::can crisp::identify)
 target_include_directories(test_fuzz_findings PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_fuzz_findings PRIVATE CRISP_DATA_DIR="${CRISP_SOURCE_DATA_DIR}")
 gtest_discover_tests(test_fuzz_findings DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

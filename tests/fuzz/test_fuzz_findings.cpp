@@ -4,6 +4,9 @@
 
 #include <string>
 
+#include "crisp/can/can_config.hpp"
+#include "crisp/can/can_error.hpp"
+#include "crisp/identify/friction_preset.hpp"
 #include "crisp/loop/target_stream.hpp"
 #include "crisp/model/urdf_loader.hpp"
 #include "crisp/presets/presets.hpp"
@@ -76,6 +79,26 @@ TEST(FuzzFindings, UrdfTruncatedUtf8) {
 
 // fuzz_preset: yaml-cpp 0.7 never returned from a document starting with ',' (it allocated
 // until memory ran out); a ',' cannot start a value in block context.
+// The same yaml-cpp hang, in the other YAML readers: the CAN joint map and the friction
+// preset (and the robot preset, through the binary in tests/test_cli.cpp) check first too.
+TEST(FuzzFindings, CommaStartingAValueInTheCanMapAndTheFrictionPreset) {
+  try {
+    can::parseCanConfig("can:\n  joints:\n,", "arm.yaml");
+    ADD_FAILURE() << "no error from the CAN map";
+  } catch (const can::CanError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              "arm.yaml:3: a ',' cannot start a value outside [ ] or { }; quote it (\",\") or "
+              "remove it");
+  }
+  try {
+    identify::parseFrictionPreset("friction:\n  fp1: [1]\n'x',", "friction.yaml", 1);
+    ADD_FAILURE() << "no error from the friction preset";
+  } catch (const identify::FrictionPresetError& error) {
+    EXPECT_EQ(std::string(error.what()).rfind("friction.yaml:3: a ',' cannot start a value", 0), 0u)
+        << error.what();
+  }
+}
+
 TEST(FuzzFindings, PresetCommaStartingAValue) {
   const Model& model = fuzz::fr3Model();
   for (const char* text : {",", "# a comment\n,", "task:\n  k_pos_x: 600\n---\n,", "&a ,", "[1], x",

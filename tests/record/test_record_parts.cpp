@@ -112,7 +112,9 @@ TEST(EpisodeRecorder, ADroppedSampleIsCountedNotHidden) {
   config.episodes = 1;
   EpisodeRecorder recorder(config, file, ring, queue, nullptr);
   for (std::uint64_t k = 0; k < 40; ++k) {
-    if (k != 10) ASSERT_TRUE(ring.push(sampleAt(k)));  // sample 10 never arrives
+    if (k != 10) {
+      ASSERT_TRUE(ring.push(sampleAt(k)));  // sample 10 never arrives
+    }
   }
   const RecordingSummary s = recorder.finish();
   EXPECT_EQ(s.samples_lost, 1u);

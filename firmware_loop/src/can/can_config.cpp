@@ -5,9 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "crisp/can/can_error.hpp"
+#include "crisp/presets/yaml_text_check.hpp"
 
 namespace crisp::can {
 namespace {
@@ -263,34 +266,38 @@ void CanConfig::validate() const {
   }
 }
 
-CanConfig parseCanConfig(const std::string& yaml_text, const std::string& source) {
-  YAML::Node root;
+namespace {
+
+YAML::Node loadYaml(const std::string& yaml_text, const std::string& source) {
+  if (const int line = presets::blockCommaLine(yaml_text); line > 0)
+    throw CanError(source + ":" + std::to_string(line) + ": " + presets::kBlockCommaMessage);
   try {
-    root = YAML::Load(yaml_text);
+    return YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     throw CanError(source + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
-  return parseRoot(root, source);
+}
+
+YAML::Node loadYamlFile(const std::string& preset_path) {
+  std::ifstream file(preset_path, std::ios::binary);
+  if (!file) throw CanError(preset_path + ": cannot read the robot preset");
+  std::ostringstream text;
+  text << file.rdbuf();
+  return loadYaml(text.str(), preset_path);
+}
+
+}  // namespace
+
+CanConfig parseCanConfig(const std::string& yaml_text, const std::string& source) {
+  return parseRoot(loadYaml(yaml_text, source), source);
 }
 
 CanConfig loadCanConfig(const std::string& preset_path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(preset_path);
-  } catch (const YAML::BadFile&) {
-    throw CanError(preset_path + ": cannot read the robot preset");
-  } catch (const YAML::Exception& e) {
-    throw CanError(preset_path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
-  return parseRoot(root, preset_path);
+  return parseRoot(loadYamlFile(preset_path), preset_path);
 }
 
 bool hasCanConfig(const std::string& preset_path) {
-  try {
-    return static_cast<bool>(YAML::LoadFile(preset_path)["can"]);
-  } catch (const YAML::Exception& e) {
-    throw CanError(preset_path + ": " + e.what());
-  }
+  return static_cast<bool>(loadYamlFile(preset_path)["can"]);
 }
 
 std::string hexId(std::uint32_t id) {
