@@ -23,6 +23,20 @@ if(CRISP_SANITIZE)
   # Any sanitizer report fails the test that triggered it.
   add_compile_options(-fsanitize=${CRISP_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${CRISP_SANITIZE})
+  # python3 (not instrumented) loads an AddressSanitizer build's module with the runtime
+  # preloaded: the tests that run it set this environment (ThreadSanitizer: see tests/).
+  if(NOT CRISP_SANITIZE MATCHES "thread")
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+      set(asan_runtime libclang_rt.asan-${CMAKE_SYSTEM_PROCESSOR}.so)
+    else()
+      set(asan_runtime libasan.so)
+    endif()
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${asan_runtime}
+                    OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    # Python's own allocations at exit are not leaks of ours.
+    set(CRISP_SANITIZER_PRELOAD_ENV "LD_PRELOAD=${asan_runtime}"
+                                    "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -83,6 +97,10 @@ if(TARGET crisp_dds)
   target_include_directories(crisp_dds PUBLIC
                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/crisp/dds/generated>)
 endif()
+if(CRISP_SANITIZE)
+  # Instrumented static libraries need the sanitizer runtime in every program that links them.
+  target_link_options(crisp_core INTERFACE -fsanitize=${CRISP_SANITIZE})
+endif()
 install(EXPORT crispTargets NAMESPACE crisp:: DESTINATION ${CRISP_INSTALL_CMAKEDIR}
         COMPONENT development)
 configure_package_config_file(libcrisp/cmake/crispConfig.cmake.in
@@ -99,6 +117,11 @@ if(CRISP_NATIVE)
 endif()
 file(RELATIVE_PATH CRISP_PC_PREFIX_FROM_PCFILEDIR
      ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+set(CRISP_PC_LIBS "")
+if(CRISP_SANITIZE)
+  set(CRISP_PC_CFLAGS "${CRISP_PC_CFLAGS} -fsanitize=${CRISP_SANITIZE}")
+  set(CRISP_PC_LIBS "-fsanitize=${CRISP_SANITIZE}")
+endif()
 configure_file(libcrisp/cmake/crisp.pc.in ${CMAKE_BINARY_DIR}/crisp.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/crisp.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig
         COMPONENT development)

@@ -1,5 +1,11 @@
 include(GoogleTest)
 
+if(CRISP_SANITIZE)
+  # In sanitizer builds the tests' own code is compiled at -O0, in half the time; the code
+  # under test (the libraries and the crisp binary) keeps the build's optimisation.
+  add_compile_options(-O0)
+endif()
+
 function(crisp_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main crisp::core crisp::sim)
@@ -9,22 +15,20 @@ function(crisp_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
-# The heap-allocation counter of the no-allocation tests (replaces malloc: not with the
-# sanitizers, whose own allocators forbid it).
-if(NOT CRISP_SANITIZE)
-  add_library(crisp_allocation_counter OBJECT allocation_counter.cpp)
-  target_include_directories(crisp_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The heap-allocation counter of the no-allocation tests: replaces malloc, or in sanitizer
+# builds (whose allocators cannot be replaced) uses their allocation hooks.
+add_library(crisp_allocation_counter OBJECT allocation_counter.cpp)
+target_include_directories(crisp_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+if(CRISP_SANITIZE)
+  target_compile_definitions(crisp_allocation_counter PRIVATE CRISP_SANITIZER_ALLOCATOR=1)
 endif()
 
 crisp_add_test(test_analytic test_analytic.cpp)
 crisp_add_test(test_dynamics_properties test_dynamics_properties.cpp)
 crisp_add_test(test_lie test_lie.cpp)
 crisp_add_test(test_joint_sincos test_joint_sincos.cpp)
-# Replaces malloc, which the sanitizers' own allocators forbid.
-if(NOT CRISP_SANITIZE)
-  crisp_add_test(test_no_allocation test_no_allocation.cpp)
-  target_link_libraries(test_no_allocation PRIVATE crisp_allocation_counter)
-endif()
+crisp_add_test(test_no_allocation test_no_allocation.cpp)
+target_link_libraries(test_no_allocation PRIVATE crisp_allocation_counter)
 target_include_directories(test_joint_sincos PRIVATE ${CMAKE_SOURCE_DIR}/libcrisp/src)
 crisp_add_test(test_urdf_errors test_urdf_errors.cpp)
 crisp_add_test(test_reference_values test_reference_values.cpp)
@@ -49,7 +53,19 @@ add_subdirectory(identify)
 add_subdirectory(teleop)
 add_subdirectory(dds)
 add_subdirectory(fuzz)
+# The python3 that tests run (CRISP_TEST_PYTHON, with CRISP_SANITIZER_PRELOAD_ENV): the
+# system's; under ThreadSanitizer, which needs a position-independent program (Debian's
+# python3 is not one), its interpreter embedded in crisp_test_python.
+find_program(CRISP_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+set(CRISP_TEST_PYTHON "${CRISP_SYSTEM_PYTHON}")
 if(TARGET crisp_python)
+  set(CRISP_TEST_PYTHON "${CRISP_PYTHON_EXECUTABLE}")
+  if(CRISP_SANITIZE MATCHES "thread")
+    find_package(Python3 COMPONENTS Development.Embed REQUIRED)
+    add_executable(crisp_test_python python/python_main.cpp)
+    target_link_libraries(crisp_test_python PRIVATE Python3::Python)
+    set(CRISP_TEST_PYTHON "$<TARGET_FILE:crisp_test_python>")
+  endif()
   add_subdirectory(python)
 endif()
 add_subdirectory(faults)

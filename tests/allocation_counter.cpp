@@ -4,6 +4,10 @@
 #include <cstdlib>
 #include <new>
 
+#if CRISP_SANITIZER_ALLOCATOR
+#include <sanitizer/allocator_interface.h>
+#endif
+
 namespace {
 std::atomic<long> g_all{0};
 std::atomic<long> g_counted{0};
@@ -22,6 +26,41 @@ void beginCountingOnThisThread() { t_counting = true; }
 void endCountingOnThisThread() { t_counting = false; }
 }  // namespace crisp::test
 
+#if CRISP_SANITIZER_ALLOCATOR
+// The sanitizers bring their own allocator (malloc cannot be replaced) and call these hooks
+// on every allocation it makes for the program, operator new included.
+namespace {
+void onAllocation(const volatile void*, std::size_t) { count(); }
+void onFree(const volatile void*) {}
+[[maybe_unused]] const int g_hooks_installed =
+    __sanitizer_install_malloc_and_free_hooks(onAllocation, onFree);
+}  // namespace
+
+#if defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+// ThreadSanitizer (LLVM 14) calls no hook for the C aligned allocators, which MuJoCo uses;
+// its interceptors are weak aliases of __interceptor_*, so these wrap them.
+extern "C" {
+int __interceptor_posix_memalign(void**, std::size_t, std::size_t);
+void* __interceptor_aligned_alloc(std::size_t, std::size_t);
+void* __interceptor_memalign(std::size_t, std::size_t);
+
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  count();
+  return __interceptor_posix_memalign(out, alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  count();
+  return __interceptor_aligned_alloc(alignment, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  count();
+  return __interceptor_memalign(alignment, size);
+}
+}
+#endif
+#endif
+#else
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -66,3 +105,4 @@ void operator delete(void* p) noexcept { free(p); }
 void operator delete[](void* p) noexcept { free(p); }
 void operator delete(void* p, std::size_t) noexcept { free(p); }
 void operator delete[](void* p, std::size_t) noexcept { free(p); }
+#endif

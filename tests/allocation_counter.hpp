@@ -1,8 +1,8 @@
 #pragma once
 // Counts heap allocations for the no-allocation tests. Linking allocation_counter.cpp
 // replaces malloc, calloc, realloc, the aligned allocators and operator new (glibc lets a
-// program forward to its __libc_ entry points); not with the sanitizers, whose own
-// allocators forbid it.
+// program forward to its __libc_ entry points); in sanitizer builds, whose allocators cannot
+// be replaced, it counts through the sanitizers' allocation hooks instead.
 
 namespace crisp::test {
 

@@ -327,7 +327,7 @@ json summaryJson(const RunOutcome& run, const loop::ControlLoop& loop, const Mod
   return result;
 }
 
-void printSummary(const json& j) {
+void printRunSummary(const json& j) {
   const json& t = j["tracking"];
   const json& w = j["loop"]["wakeup_latency_us"];
   const json& c = j["loop"]["compute_us"];
@@ -657,7 +657,7 @@ int runCommand(const RunOptions& options) {
   if (options.json) {
     printJson(summary);
   } else {
-    printSummary(summary);
+    printRunSummary(summary);
     if (recording) printRecordingSummary(summary["recording"]);
   }
   if (stats.ring_drops > 0)

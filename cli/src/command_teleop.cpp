@@ -336,7 +336,7 @@ void printStatusLine(const loop::ControlLoop& leader, const loop::ControlLoop& f
   std::fflush(stderr);
 }
 
-void printSummary(const json& j) {
+void printTeleopSummary(const json& j) {
   const json& t = j["follower_tracking"];
   const json& s = j["stream"];
   const json& f = j["feedback_wrench"];
@@ -629,7 +629,7 @@ int teleopCommand(TeleopOptions o) {
   if (o.json) {
     printJson(result);
   } else {
-    printSummary(result);
+    printTeleopSummary(result);
     if (recording) printRecordingSummary(result["recording"]);
   }
   return faulted || (recording && recording->failed()) ? kExitFailure : 0;

@@ -8,7 +8,8 @@ set(CRISP_PYTHON_PACKAGE ${CRISP_PYTHON_DIR}/crisp)
 
 # The robot catalog (datasets/robots/NAME/NAME.yaml) and its plant options are compiled in
 # from cli/src, as the crisp binary has them, without linking every subcommand.
-pybind11_add_module(crisp_python MODULE native/bindings.cpp native/sim_robot.cpp
+# NO_EXTRAS: no link-time optimisation (its serial link costs more than it gives here).
+pybind11_add_module(crisp_python MODULE NO_EXTRAS native/bindings.cpp native/sim_robot.cpp
                     ${CMAKE_SOURCE_DIR}/cli/src/robot_catalog.cpp
                     ${CMAKE_SOURCE_DIR}/cli/src/robot_plant.cpp)
 target_include_directories(crisp_python PRIVATE ${CMAKE_SOURCE_DIR}/cli/src)

@@ -4,11 +4,8 @@ crisp_add_test(test_can test_mit_codec.cpp test_can_config.cpp test_can_backend.
                test_can_emulated.cpp test_can_run_options.cpp)
 target_link_libraries(test_can PRIVATE crisp::can yaml-cpp)
 
-# Counts malloc and operator new in the loop's thread (malloc is replaced: not with sanitizers).
-if(NOT CRISP_SANITIZE)
-  crisp_add_test(test_can_no_allocation test_can_no_allocation.cpp)
-  target_link_libraries(test_can_no_allocation PRIVATE crisp_allocation_counter crisp::can yaml-cpp)
-endif()
+crisp_add_test(test_can_no_allocation test_can_no_allocation.cpp)
+target_link_libraries(test_can_no_allocation PRIVATE crisp_allocation_counter crisp::can yaml-cpp)
 
 # `crisp can monitor`, registered in process.
 crisp_add_test(test_can_cli test_can_cli.cpp)

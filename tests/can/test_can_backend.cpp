@@ -64,12 +64,6 @@ void serve(CanSocket& end, const std::atomic<bool>& done, Handle handle) {
   }
 }
 
-FrameData dataOf(const can_frame& frame) {
-  FrameData data{};
-  for (int i = 0; i < 8; ++i) data[i] = frame.data[i];
-  return data;
-}
-
 class ScriptedBus : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -86,7 +80,7 @@ class ScriptedBus : public ::testing::Test {
     std::atomic<bool> done{false};
     std::thread motors([&] {
       serve(motor_end, done, [&](const can_frame& frame) {
-        const auto special = decodeSpecial(dataOf(frame));
+        const auto special = decodeSpecial(frameData(frame));
         for (int j = 0; j < 2; ++j) {
           if (!present[j] || frame.can_id != config.joints[j].motor_id || !special) continue;
           const std::uint8_t state = *special == SpecialFrame::kEnterMotorMode ? 1 : 0;
@@ -139,7 +133,7 @@ TEST_F(ScriptedBus, StartUpNamesTheMissingMotor) {
   EXPECT_FALSE(backend->running());
   // Nobody was enabled: the probe is "exit motor mode".
   for (const can_frame& frame : receiveAll(motor_end, 1)) {
-    EXPECT_NE(decodeSpecial(dataOf(frame)), SpecialFrame::kEnterMotorMode);
+    EXPECT_NE(decodeSpecial(frameData(frame)), SpecialFrame::kEnterMotorMode);
   }
 }
 
@@ -150,7 +144,7 @@ TEST_F(ScriptedBus, StartUpSequenceIsProbeThenEnable) {
   std::thread motors([&] {
     serve(motor_end, done, [&](const can_frame& frame) {
       seen.push_back(frame);
-      const auto special = decodeSpecial(dataOf(frame));
+      const auto special = decodeSpecial(frameData(frame));
       const int j = frame.can_id == 1 ? 0 : 1;
       const std::uint8_t state = special == SpecialFrame::kEnterMotorMode ? 1 : 0;
       motor_end.send(replyFrame(config.joints[j], 0.25, 0.0, 0.0, j == 0 ? state : 0));
@@ -160,10 +154,10 @@ TEST_F(ScriptedBus, StartUpSequenceIsProbeThenEnable) {
   done = true;
   motors.join();
   ASSERT_EQ(seen.size(), 4u);
-  EXPECT_EQ(decodeSpecial(dataOf(seen[0])), SpecialFrame::kExitMotorMode);
-  EXPECT_EQ(decodeSpecial(dataOf(seen[1])), SpecialFrame::kExitMotorMode);
-  EXPECT_EQ(decodeSpecial(dataOf(seen[2])), SpecialFrame::kEnterMotorMode);
-  EXPECT_EQ(decodeSpecial(dataOf(seen[3])), SpecialFrame::kEnterMotorMode);
+  EXPECT_EQ(decodeSpecial(frameData(seen[0])), SpecialFrame::kExitMotorMode);
+  EXPECT_EQ(decodeSpecial(frameData(seen[1])), SpecialFrame::kExitMotorMode);
+  EXPECT_EQ(decodeSpecial(frameData(seen[2])), SpecialFrame::kEnterMotorMode);
+  EXPECT_EQ(decodeSpecial(frameData(seen[3])), SpecialFrame::kEnterMotorMode);
   // The first state is the enable replies': a at motor 0.25 rad -> -0.25 / 2 + 0.5.
   EXPECT_EQ(backend->read(state), loop::BackendStatus::kOk);
   EXPECT_NEAR(state.q[0], 0.375, 1e-3);
@@ -177,8 +171,8 @@ TEST_F(ScriptedBus, TorqueModeCommandsOnTheWire) {
   ASSERT_EQ(frames.size(), 2u);
   EXPECT_EQ(frames[0].can_id, 0x01u);
   EXPECT_EQ(frames[1].can_id, 0x02u);
-  const MitCommand a = decodeCommand(dataOf(frames[0]), config.joints[0].limits);
-  const MitCommand b = decodeCommand(dataOf(frames[1]), config.joints[1].limits);
+  const MitCommand a = decodeCommand(frameData(frames[0]), config.joints[0].limits);
+  const MitCommand b = decodeCommand(frameData(frames[1]), config.joints[1].limits);
   // kp = kd = 0; the motor torque is direction * tau / gear: -1 * 1.0 / 2.
   EXPECT_EQ(a.kp, 0.0);
   EXPECT_EQ(a.kd, 0.0);
@@ -200,8 +194,8 @@ TEST_F(ScriptedBus, TorqueModeCommandsOnTheWire) {
   ASSERT_EQ(backend->write(torque(100.0, 100.0)), loop::BackendStatus::kOk);
   frames = receiveAll(motor_end);
   ASSERT_EQ(frames.size(), 2u);
-  EXPECT_DOUBLE_EQ(decodeCommand(dataOf(frames[0]), config.joints[0].limits).t, -10.0);
-  EXPECT_DOUBLE_EQ(decodeCommand(dataOf(frames[1]), config.joints[1].limits).t, 18.0);
+  EXPECT_DOUBLE_EQ(decodeCommand(frameData(frames[0]), config.joints[0].limits).t, -10.0);
+  EXPECT_DOUBLE_EQ(decodeCommand(frameData(frames[1]), config.joints[1].limits).t, 18.0);
 }
 
 TEST_F(ScriptedBus, RepliesAreFilteredInUserSpace) {
@@ -280,14 +274,14 @@ TEST_F(ScriptedBus, LateRepliesAreCountedAndMissesFault) {
   const std::vector<can_frame> frames = receiveAll(motor_end);
   ASSERT_EQ(frames.size(), 4u);
   for (int j = 0; j < 2; ++j) {
-    const MitCommand c = decodeCommand(dataOf(frames[j]), config.joints[j].limits);
+    const MitCommand c = decodeCommand(frameData(frames[j]), config.joints[j].limits);
     EXPECT_EQ(frames[j].can_id, config.joints[j].motor_id);
     EXPECT_EQ(c.kp, 0.0);
     EXPECT_EQ(c.kd, 0.0);
     EXPECT_LE(std::abs(c.t),
               quantum(-config.joints[j].limits.t_max, config.joints[j].limits.t_max, 12));
     EXPECT_EQ(frames[2 + j].can_id, config.joints[j].motor_id);
-    EXPECT_EQ(decodeSpecial(dataOf(frames[2 + j])), SpecialFrame::kExitMotorMode);
+    EXPECT_EQ(decodeSpecial(frameData(frames[2 + j])), SpecialFrame::kExitMotorMode);
   }
   // The fault sticks: nothing more is sent.
   EXPECT_EQ(backend->write(torque(1, 1)), loop::BackendStatus::kTimeout);
@@ -339,8 +333,8 @@ TEST_F(ScriptedBus, NonFiniteTorqueFaultsToTheSafeState) {
   EXPECT_NE(backend->lastError().find("torque command for a is not finite"), std::string::npos);
   const std::vector<can_frame> frames = receiveAll(motor_end);
   ASSERT_EQ(frames.size(), 4u);
-  EXPECT_FALSE(decodeSpecial(dataOf(frames[0])));
-  EXPECT_EQ(decodeSpecial(dataOf(frames[3])), SpecialFrame::kExitMotorMode);
+  EXPECT_FALSE(decodeSpecial(frameData(frames[0])));
+  EXPECT_EQ(decodeSpecial(frameData(frames[3])), SpecialFrame::kExitMotorMode);
 }
 
 TEST_F(ScriptedBus, ClosedPeerIsADisconnect) {
@@ -358,10 +352,10 @@ TEST_F(ScriptedBus, StopSendsZeroTorqueThenExit) {
   backend->stop();
   const std::vector<can_frame> frames = receiveAll(motor_end);
   ASSERT_EQ(frames.size(), 4u);
-  EXPECT_EQ(decodeCommand(dataOf(frames[0]), config.joints[0].limits).kp, 0.0);
-  EXPECT_FALSE(decodeSpecial(dataOf(frames[1])));
-  EXPECT_EQ(decodeSpecial(dataOf(frames[2])), SpecialFrame::kExitMotorMode);
-  EXPECT_EQ(decodeSpecial(dataOf(frames[3])), SpecialFrame::kExitMotorMode);
+  EXPECT_EQ(decodeCommand(frameData(frames[0]), config.joints[0].limits).kp, 0.0);
+  EXPECT_FALSE(decodeSpecial(frameData(frames[1])));
+  EXPECT_EQ(decodeSpecial(frameData(frames[2])), SpecialFrame::kExitMotorMode);
+  EXPECT_EQ(decodeSpecial(frameData(frames[3])), SpecialFrame::kExitMotorMode);
   EXPECT_FALSE(backend->running());
   EXPECT_EQ(backend->read(state), loop::BackendStatus::kDisconnected);
 }

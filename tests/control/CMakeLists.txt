@@ -10,9 +10,6 @@ crisp_add_test(test_controller test_controller.cpp)
 target_link_libraries(test_controller PRIVATE crisp::control)
 target_include_directories(test_controller PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 
-# Replaces malloc, which the sanitizers' own allocators forbid.
-if(NOT CRISP_SANITIZE)
-  crisp_add_test(test_controller_no_allocation test_controller_no_allocation.cpp)
-  target_link_libraries(test_controller_no_allocation PRIVATE crisp_allocation_counter crisp::control)
-  target_include_directories(test_controller_no_allocation PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-endif()
+crisp_add_test(test_controller_no_allocation test_controller_no_allocation.cpp)
+target_link_libraries(test_controller_no_allocation PRIVATE crisp_allocation_counter crisp::control)
+target_include_directories(test_controller_no_allocation PRIVATE ${CMAKE_SOURCE_DIR}/tests)

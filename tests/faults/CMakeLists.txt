@@ -15,8 +15,6 @@ add_dependencies(test_soak crisp)
 add_test(NAME soak_short COMMAND test_soak)
 set_tests_properties(soak_short PROPERTIES LABELS soak TIMEOUT 180)
 
-# The fault-injecting backend wrapper on its own (allocation counter: not with sanitizers).
-if(NOT CRISP_SANITIZE)
-  crisp_add_test(test_fault_injecting_backend test_fault_injecting_backend.cpp)
-  target_link_libraries(test_fault_injecting_backend PRIVATE crisp_allocation_counter crisp::loop)
-endif()
+# The fault-injecting backend wrapper on its own; it allocates nothing per tick either.
+crisp_add_test(test_fault_injecting_backend test_fault_injecting_backend.cpp)
+target_link_libraries(test_fault_injecting_backend PRIVATE crisp_allocation_counter crisp::loop)

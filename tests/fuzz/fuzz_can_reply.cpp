@@ -9,9 +9,10 @@
 // (wrong sizes, len > 8). The same 13-byte frames also go to the stateless decoders.
 #include <linux/can.h>
 #include <poll.h>
+#include <sys/eventfd.h>
 #include <sys/socket.h>
+#include <unistd.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -122,7 +123,10 @@ std::unique_ptr<CanBackend> startBackend(CanSocket& motors) {
   std::vector<CanSocket> buses;
   buses.push_back(std::move(host));
   auto backend = std::make_unique<CanBackend>(config(), std::move(buses));
-  std::atomic<bool> done{false};
+  // The starter signals its end on an eventfd, so this thread sleeps in poll() until a frame
+  // or that signal comes: no polling interval per input.
+  const int finished = ::eventfd(0, EFD_CLOEXEC);
+  CRISP_FUZZ_CHECK(finished >= 0);
   bool started = false;
   std::thread starter([&] {
     try {
@@ -131,16 +135,16 @@ std::unique_ptr<CanBackend> startBackend(CanSocket& motors) {
     } catch (const CanError& error) {
       std::fprintf(stderr, "fuzz_can_reply: start-up failed (retried): %s\n", error.what());
     }
-    done = true;
+    const std::uint64_t one = 1;
+    CRISP_FUZZ_CHECK(::write(finished, &one, sizeof one) == sizeof one);
   });
-  pollfd fd{motors.fd(), POLLIN, 0};
-  while (!done) {
-    if (::poll(&fd, 1, 1) <= 0) continue;
+  pollfd fds[2] = {{motors.fd(), POLLIN, 0}, {finished, POLLIN, 0}};
+  for (;;) {
+    if (::poll(fds, 2, -1) <= 0) continue;
+    if (fds[1].revents & POLLIN) break;
     can_frame frame;
     while (motors.receive(frame) == ReceiveResult::kFrame) {
-      FrameData data{};
-      std::memcpy(data.data(), frame.data, 8);
-      const auto special = decodeSpecial(data);
+      const auto special = decodeSpecial(frameData(frame));
       if (!special) continue;
       for (const CanJoint& joint : config().joints) {
         if (frame.can_id != joint.motor_id) continue;
@@ -154,6 +158,7 @@ std::unique_ptr<CanBackend> startBackend(CanSocket& motors) {
     }
   }
   starter.join();
+  ::close(finished);
   return started ? std::move(backend) : nullptr;
 }
 

@@ -44,8 +44,10 @@ done
 # The Python module sits where Debian's python3 looks under /usr.
 [[ -f $root/usr/lib/python3/dist-packages/crisp/__init__.py ]] \
   || fail "no Python module in usr/lib/python3/dist-packages of $runtime"
-if [[ -x /usr/bin/python3 ]]; then
-  PYTHONPATH=$root/usr/lib/python3/dist-packages /usr/bin/python3 -c "import crisp" \
-    || fail "/usr/bin/python3 cannot import crisp from the package"
+python=${CRISP_TEST_PYTHON:-/usr/bin/python3}
+if [[ -x $python ]]; then
+  env ${CRISP_TEST_PYTHON_ENV:-} PYTHONPATH=$root/usr/lib/python3/dist-packages \
+    "$python" -c "import crisp" \
+    || fail "$python cannot import crisp from the package"
 fi
 echo "PASS: $(basename "$runtime") $(basename "$development")"

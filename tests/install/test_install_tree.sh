@@ -41,8 +41,9 @@ listed=$("$prefix/bin/crisp" --data-dir "$work/data" robots | tail -n +2 | awk '
 [[ $listed == "gen3 " ]] || fail "--data-dir lists '$listed', expected 'gen3 '"
 
 # A program of the user's own: examples/ with find_package(crisp).
+# The build's own compiler (CXX): a sanitizer build's libraries need its runtime.
 cmake -S "$source/examples" -B "$work/example" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_PREFIX_PATH="$prefix" > "$work/example-configure.log" 2>&1 \
+  -DCMAKE_CXX_COMPILER="${CXX:-c++}" -DCMAKE_PREFIX_PATH="$prefix" > "$work/example-configure.log" 2>&1 \
   || { cat "$work/example-configure.log"; fail "configuring examples/ against the installed tree"; }
 cmake --build "$work/example" > "$work/example-build.log" 2>&1 \
   || { cat "$work/example-build.log"; fail "building examples/ against the installed tree"; }
@@ -66,7 +67,8 @@ int main(int, char** argv) {
 CPP
 flags=$(PKG_CONFIG_PATH=$prefix/$libdir/pkgconfig pkg-config --cflags --libs --static crisp) \
   || fail "pkg-config does not know crisp"
-g++ -std=c++20 "$work/gravity.cpp" -o "$work/gravity" $flags || fail "g++ with pkg-config crisp: $flags"
+"${CXX:-g++}" -std=c++20 "$work/gravity.cpp" -o "$work/gravity" $flags \
+  || fail "${CXX:-g++} with pkg-config crisp: $flags"
 g2=$("$work/gravity" "$prefix/share/crisp/robots/fr3/fr3.urdf")
 # Joint 2 at q = 0 holds the outstretched arm up: a large negative gravity torque.
 awk -v g="$g2" 'BEGIN { exit !(g < -1.0 || g > 1.0) }' || fail "gravity torque of joint 2 at q=0 is $g2"
@@ -75,7 +77,8 @@ awk -v g="$g2" 'BEGIN { exit !(g < -1.0 || g > 1.0) }' || fail "gravity torque o
 if [[ -n $python && -x $python ]]; then
   site=$(find "$prefix" -path '*dist-packages/crisp/__init__.py' -print -quit)
   if [[ -n $site ]]; then
-    PYTHONPATH=$(dirname "$(dirname "$site")") "$python" -c "import crisp; print(crisp.__file__)" \
+    # CRISP_TEST_PYTHON_ENV: what a sanitizer build's module needs in python3 (LD_PRELOAD).
+    env ${CRISP_TEST_PYTHON_ENV:-} PYTHONPATH=$(dirname "$(dirname "$site")") "$python" -c "import crisp; print(crisp.__file__)" \
       || fail "python3 cannot import the installed crisp module"
   fi
 fi

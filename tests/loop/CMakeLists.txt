@@ -12,11 +12,8 @@ target_link_libraries(test_targets PRIVATE crisp::loop)
 crisp_add_test(test_loop_sim test_loop_sim.cpp)
 target_link_libraries(test_loop_sim PRIVATE crisp::loop crisp::presets)
 
-# Replaces malloc, which the sanitizers' own allocators forbid.
-if(NOT CRISP_SANITIZE)
-  crisp_add_test(test_loop_allocation test_loop_allocation.cpp)
-  target_link_libraries(test_loop_allocation PRIVATE crisp_allocation_counter crisp::loop crisp::presets)
-endif()
+crisp_add_test(test_loop_allocation test_loop_allocation.cpp)
+target_link_libraries(test_loop_allocation PRIVATE crisp_allocation_counter crisp::loop crisp::presets)
 
 # The thread crossings under ThreadSanitizer: in a build configured with
 # -DCRISP_SANITIZE=thread, `ctest -L tsan` runs these binaries whole.

@@ -74,7 +74,7 @@ class FakeBackend : public loop::Backend {
 class FakeLaw : public loop::ControlLaw {
  public:
   explicit FakeLaw(int dof, std::size_t capacity = 200000)
-      : dof_(dof), target_poses_(capacity), target_q_(capacity, VectorX::Zero(dof)) {
+      : target_poses_(capacity), target_q_(capacity, VectorX::Zero(dof)) {
     output_.tau = VectorX::Zero(dof);
   }
   void reset(const control::RobotState&) override { resets_++; }
@@ -113,7 +113,6 @@ class FakeLaw : public loop::ControlLaw {
   std::atomic<long> parameter_ticks_{-1};
 
  private:
-  int dof_;
   control::ControllerOutput output_;
   long ticks_ = 0;
   int parameter_sets_ = 0;

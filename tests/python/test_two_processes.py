@@ -31,7 +31,10 @@ class TwoProcesses(unittest.TestCase):
         command = [CRISP_BINARY, "run", "--robot", "fr3", "--dds", "--namespace", namespace,
                    "--domain", str(domain), "--duration", str(duration), "--json", "--no-status",
                    *extra]
-        run = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        # A sanitizer build preloads its runtime for python3 only: crisp carries its own.
+        environment = {k: v for k, v in os.environ.items() if k != "LD_PRELOAD"}
+        run = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               env=environment)
         self.addCleanup(lambda: run.poll() is None and run.kill())
         return run
 

@@ -6,10 +6,7 @@ target_link_libraries(test_record PRIVATE crisp::record nlohmann_json::nlohmann_
 target_compile_definitions(test_record PRIVATE CRISP_BINARY="$<TARGET_FILE:crisp>")
 add_dependencies(test_record crisp)
 
-# Replaces malloc, which the sanitizers' own allocators forbid.
-if(NOT CRISP_SANITIZE)
-  crisp_add_test(test_record_allocation test_record_allocation.cpp)
-  target_link_libraries(test_record_allocation PRIVATE crisp_allocation_counter crisp::record
-                                                       crisp::presets)
-  target_include_directories(test_record_allocation PRIVATE ${CMAKE_SOURCE_DIR}/tests/loop)
-endif()
+crisp_add_test(test_record_allocation test_record_allocation.cpp)
+target_link_libraries(test_record_allocation PRIVATE crisp_allocation_counter crisp::record
+                                                     crisp::presets)
+target_include_directories(test_record_allocation PRIVATE ${CMAKE_SOURCE_DIR}/tests/loop)

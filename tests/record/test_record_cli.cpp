@@ -133,6 +133,12 @@ TEST(RecordCli, UnwritableFolderIsAClearFailureBeforeTheRun) {
 }
 
 TEST(RecordCli, AFailedWriteLosesTheEpisodeLoudlyAndTheRunGoesOn) {
+#if defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+  GTEST_SKIP() << "ulimit -f makes ThreadSanitizer's runtime fault (SIGBUS in its shadow "
+                  "memory) before crisp starts; the other builds run this test";
+#endif
+#endif
   // A file size limit (ulimit -f, in KiB; SIGXFSZ ignored so that write fails with EFBIG)
   // lets the file start and one demo in, then refuses what follows.
   const auto dir = test::freshDirectory("cli_write_error");

@@ -3,9 +3,6 @@ crisp_add_test(test_mujoco_plant test_mujoco_plant.cpp)
 target_include_directories(test_mujoco_plant PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(test_mujoco_plant PRIVATE yaml-cpp)
 
-# Replaces malloc, which the sanitizers' own allocators forbid.
-if(NOT CRISP_SANITIZE)
-  crisp_add_test(test_plant_no_allocation test_plant_no_allocation.cpp)
-  target_include_directories(test_plant_no_allocation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-  target_link_libraries(test_plant_no_allocation PRIVATE crisp_allocation_counter yaml-cpp)
-endif()
+crisp_add_test(test_plant_no_allocation test_plant_no_allocation.cpp)
+target_include_directories(test_plant_no_allocation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(test_plant_no_allocation PRIVATE crisp_allocation_counter yaml-cpp)

@@ -5,11 +5,8 @@ target_link_libraries(test_teleop PRIVATE crisp::teleop nlohmann_json::nlohmann_
 target_compile_definitions(test_teleop PRIVATE CRISP_BINARY="$<TARGET_FILE:crisp>")
 add_dependencies(test_teleop crisp)
 
-# Replaces malloc, which the sanitizers' own allocators forbid.
-if(NOT CRISP_SANITIZE)
-  crisp_add_test(test_teleop_allocation test_teleop_allocation.cpp)
-  target_link_libraries(test_teleop_allocation PRIVATE crisp_allocation_counter crisp::teleop
-                                                       crisp::presets)
-  target_include_directories(test_teleop_allocation PRIVATE ${CMAKE_SOURCE_DIR}/tests
-                                                            ${CMAKE_SOURCE_DIR}/tests/loop)
-endif()
+crisp_add_test(test_teleop_allocation test_teleop_allocation.cpp)
+target_link_libraries(test_teleop_allocation PRIVATE crisp_allocation_counter crisp::teleop
+                                                     crisp::presets)
+target_include_directories(test_teleop_allocation PRIVATE ${CMAKE_SOURCE_DIR}/tests
+                                                          ${CMAKE_SOURCE_DIR}/tests/loop)

@@ -34,12 +34,6 @@ bool idByteMatches(const CanJoint& joint, const can_frame& frame) noexcept {
   return frame.data[0] == (joint.motor_id & 0xFF);
 }
 
-FrameData dataOf(const can_frame& frame) noexcept {
-  FrameData data{};
-  for (int i = 0; i < 8; ++i) data[i] = frame.data[i];
-  return data;
-}
-
 void storeMax(std::atomic<std::uint64_t>& target, std::uint64_t value) noexcept {
   if (value > target.load(std::memory_order_relaxed))
     target.store(value, std::memory_order_relaxed);
@@ -139,7 +133,7 @@ void CanBackend::handleFrame(int bus, const can_frame& frame, double now) noexce
     countMiss(j);
     return;
   }
-  const MitReply reply = decodeReply(dataOf(frame), joint.family, joint.limits);
+  const MitReply reply = decodeReply(frameData(frame), joint.family, joint.limits);
   c.status.store(reply.status, std::memory_order_relaxed);
   c.temperature.store(reply.temperature, std::memory_order_relaxed);
   c.rotor_temperature.store(reply.rotor_temperature, std::memory_order_relaxed);
@@ -456,7 +450,7 @@ void CanBackend::exchange(SpecialFrame special, std::vector<bool>& pending,
           const int j = findJoint(b, frame, id_ok);
           if (j < 0 || !id_ok || frame.len != 8 || !pending[j]) continue;
           const CanJoint& joint = config_.joints[j];
-          const MitReply reply = decodeReply(dataOf(frame), joint.family, joint.limits);
+          const MitReply reply = decodeReply(frameData(frame), joint.family, joint.limits);
           if (!accept(j, reply)) continue;
           replies[j] = reply;
           pending[j] = false;

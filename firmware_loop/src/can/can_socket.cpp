@@ -125,4 +125,10 @@ can_frame makeFrame(std::uint32_t id, const std::uint8_t* data, std::uint8_t len
   return frame;
 }
 
+FrameData frameData(const can_frame& frame) noexcept {
+  FrameData data{};
+  for (std::uint8_t i = 0; i < frame.len && i < CAN_MAX_DLEN; ++i) data[i] = frame.data[i];
+  return data;
+}
+
 }  // namespace crisp::can

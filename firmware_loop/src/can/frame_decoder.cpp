@@ -3,14 +3,10 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "crisp/can/can_socket.hpp"
+
 namespace crisp::can {
 namespace {
-
-FrameData dataOf(const can_frame& frame) {
-  FrameData data{};
-  for (int i = 0; i < 8 && i < frame.len; ++i) data[i] = frame.data[i];
-  return data;
-}
 
 std::string format(const char* pattern, double a, double b, double c, double d = 0, double e = 0) {
   char text[160];
@@ -36,7 +32,7 @@ DecodedFrame FrameDecoder::decode(const can_frame& frame) const {
   if ((frame.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_ERR_FLAG)) != 0 || frame.len != 8)
     return out;
   const std::uint32_t id = frame.can_id & CAN_SFF_MASK;
-  const FrameData data = dataOf(frame);
+  const FrameData data = frameData(frame);
   if (mapped_) {
     for (std::size_t k = 0; k < joints_.size(); ++k) {
       const CanJoint& joint = joints_[k];

@@ -15,12 +15,6 @@ constexpr std::size_t kMaxRecordedFrames = 4u << 20;
 constexpr int kMosTemperature = 31;  // deg C, what the emulated motors report
 constexpr int kRotorTemperature = 29;
 
-FrameData dataOf(const can_frame& frame) {
-  FrameData data{};
-  for (int i = 0; i < 8; ++i) data[i] = frame.data[i];
-  return data;
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------------------------------
@@ -259,7 +253,7 @@ void MotorEmulator::handle(int bus, const can_frame& frame, double now) {
   }
   if (j < 0) return;
   EmulatedMotorRecord& record = records_[j];
-  const FrameData data = dataOf(frame);
+  const FrameData data = frameData(frame);
   if (const std::optional<SpecialFrame> special = decodeSpecial(data)) {
     const CanJoint& joint = config_.joints[j];
     switch (*special) {

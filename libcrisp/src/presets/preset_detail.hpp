@@ -71,7 +71,8 @@ std::string withoutPrefix(const std::string& name, const std::string& prefix);
 
 // The candidate closest to `key` by edit distance, or "" when none is close.
 std::string closestKey(const std::string& key, const std::vector<std::string>& candidates);
-std::size_t editDistance(const std::string& a, const std::string& b);
+std::size_t editDistance(const std::string& a, const std::string& b,
+                         std::size_t limit = static_cast<std::size_t>(-1));
 
 // The ROS 2 parameter file shape: a map somewhere below the root holds ros__parameters.
 bool isRos2ParameterFile(const YAML::Node& root);

@@ -8,6 +8,8 @@
 #include <string>
 #include <utility>
 
+#include "crisp/can/mit_codec.hpp"
+
 namespace crisp::can {
 
 enum class SendResult {
@@ -58,5 +60,8 @@ class CanSocket {
 
 // A classic data frame with a standard 11-bit id.
 can_frame makeFrame(std::uint32_t id, const std::uint8_t* data, std::uint8_t len) noexcept;
+
+// The payload of a frame: its first len bytes (at most 8), zeros after them.
+FrameData frameData(const can_frame& frame) noexcept;
 
 }  // namespace crisp::can
