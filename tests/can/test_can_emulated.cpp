@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <thread>
 #include <vector>
 
@@ -104,6 +105,15 @@ std::vector<EmulatedMotorRecord> waitForExits(const MotorEmulator& emulator, std
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   return emulator.records();
+}
+
+// stop(), then the records once every motor has handled stop()'s exit frame: the emulator
+// answers on its own thread, and stop() may return on answers to earlier frames.
+std::vector<EmulatedMotorRecord> stopAndWaitForExits(EmulatedCanBackend& backend) {
+  std::uint64_t exits = std::numeric_limits<std::uint64_t>::max();
+  for (const EmulatedMotorRecord& r : backend.emulator().records()) exits = std::min(exits, r.exit);
+  backend.stop();
+  return waitForExits(backend.emulator(), exits + 1);
 }
 
 // Every motor's last command before it left motor mode was zero torque, and it is disabled.
@@ -241,8 +251,7 @@ void expectTripWithinTheMisses(const FaultCase& c) {
   EXPECT_NE(message.find("commanded zero torque and left motor mode"), std::string::npos);
   // Before stop(): the backend's own safe state reached every motor (probe + fault = 2 exits).
   expectZeroTorqueAndDisabled(config, waitForExits(backend->emulator(), 2));
-  backend->stop();
-  expectZeroTorqueAndDisabled(config, backend->emulator().records());
+  expectZeroTorqueAndDisabled(config, stopAndWaitForExits(*backend));
 }
 
 TEST(EmulatedBus, HundredPercentDropTripsWithinTheConfiguredMisses) {
@@ -305,8 +314,7 @@ void expectMotorErrorFault(const char* spec, const char* expected) {
   EXPECT_LE(run.fault_tick, 103) << spec;
   EXPECT_EQ(backend->can().fault(), CanFault::kMotorError);
   EXPECT_NE(backend->lastError().find(expected), std::string::npos) << backend->lastError();
-  backend->stop();
-  expectZeroTorqueAndDisabled(config, backend->emulator().records());
+  expectZeroTorqueAndDisabled(config, stopAndWaitForExits(*backend));
 }
 
 TEST(EmulatedBus, DamiaoErrorCodeFaultsWithItsReason) {
@@ -353,8 +361,7 @@ TEST(EmulatedBus, DelayBeyondTheMissesTrips) {
   // may let a few replies of the ticks just before 51 arrive late and count as fresh.
   EXPECT_LE(run.fault_tick, 51 + config.options.max_consecutive_misses + 5);
   EXPECT_GT(backend->emulator().records()[0].delayed, 0u);
-  backend->stop();
-  expectZeroTorqueAndDisabled(config, backend->emulator().records());
+  expectZeroTorqueAndDisabled(config, stopAndWaitForExits(*backend));
 }
 
 TEST(EmulatedBus, CorruptedRepliesAreCaughtOrFault) {
@@ -381,8 +388,7 @@ TEST(EmulatedBus, CorruptedRepliesAreCaughtOrFault) {
   if (run.fault_tick > 0) {
     EXPECT_NE(backend->lastError().find("fr3_joint"), std::string::npos);
   }
-  backend->stop();
-  expectZeroTorqueAndDisabled(config, backend->emulator().records());
+  expectZeroTorqueAndDisabled(config, stopAndWaitForExits(*backend));
 }
 
 // The emulator speaks the protocol to anyone: set zero, then a position-hold command.
