@@ -60,6 +60,24 @@ TEST(UrdfErrors, MalformedXmlGivesFileAndLine) {
   EXPECT_NE(message.find("malformed XML"), std::string::npos) << message;
 }
 
+// Found by fuzz_urdf (tests/fuzz/regressions/urdf/huge_prismatic_limit.urdf): the
+// dynamics at the middle of such limits overflowed.
+TEST(UrdfErrors, LimitsBeyondAnyTravelAreRefused) {
+  std::string huge = arm(kGoodLink, "prismatic");
+  huge.replace(huge.rfind("upper='1'"), 9, "upper='1e308'");
+  EXPECT_EQ(errorOf(huge),
+            "arm.urdf:5: joint 'j2': limit upper (1e+308) is beyond any joint's travel; limits "
+            "must be within +/-10000 m (a revolute joint without limits is type=\"continuous\")");
+  std::string low = arm(kGoodLink);
+  low.replace(low.rfind("lower='-1'"), 10, "lower='-2e4'");
+  EXPECT_EQ(errorOf(low),
+            "arm.urdf:5: joint 'j2': limit lower (-20000) is beyond any joint's travel; limits "
+            "must be within +/-10000 rad (a revolute joint without limits is type=\"continuous\")");
+  std::string travel = arm(kGoodLink, "prismatic");
+  travel.replace(travel.rfind("upper='1'"), 9, "upper='10000'");
+  EXPECT_EQ(errorOf(travel), "no error");
+}
+
 TEST(UrdfErrors, NotARobot) {
   EXPECT_EQ(errorOf("<sdf version='1.6'/>"), "arm.urdf: not a URDF: no <robot> element");
 }

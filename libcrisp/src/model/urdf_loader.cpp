@@ -12,11 +12,15 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "inertia_checks.hpp"
 
 namespace crisp {
 namespace {
+
+// The largest joint limit accepted, in m or rad.
+constexpr double kMaxJointPosition = 1e4;
 
 // Collects urdfdom's console messages so the reason reaches the user's error.
 class CapturedConsole : public console_bridge::OutputHandler {
@@ -196,6 +200,18 @@ void Builder::addJoint(const urdf::Joint& joint, const Transform& placement) {
       std::ostringstream msg;
       msg << jointWhere(joint.name) << ": limit lower (" << out.limits.lower
           << ") must not exceed upper (" << out.limits.upper << ")";
+      throw ModelError(msg.str());
+    }
+    // No arm reaches such a position, and the dynamics at it overflow (a prismatic joint at
+    // 1e300 m squares that in its inertia): a stand-in for "no limit", not a limit.
+    for (const auto& [which, value] :
+         {std::pair{"lower", out.limits.lower}, std::pair{"upper", out.limits.upper}}) {
+      if (std::abs(value) <= kMaxJointPosition) continue;
+      std::ostringstream msg;
+      msg << jointWhere(joint.name) << ": limit " << which << " (" << value
+          << ") is beyond any joint's travel; limits must be within +/-" << kMaxJointPosition
+          << (out.type == JointType::kPrismatic ? " m" : " rad")
+          << " (a revolute joint without limits is type=\"continuous\")";
       throw ModelError(msg.str());
     }
   }
