@@ -15,7 +15,20 @@ option(CRISP_WERROR "Treat warnings as errors" OFF)
 option(CRISP_NATIVE "Optimise for this machine's CPU (-march=native); off for portable packages" ON)
 set(CRISP_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
 
+# Unity builds by default: every source of a target compiled in batches, so the heavy headers
+# (Eigen, CLI11, nlohmann/json, MuJoCo) are parsed and their inline code generated once per
+# batch, not once per file; a full build takes about 60 % of the time. -DCMAKE_UNITY_BUILD=OFF
+# compiles file by file (quicker rebuilds of one file while editing).
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
+
 add_compile_options(-Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # In a unity batch GCC takes each source for a header and warns on a class with a member
+  # of that source's anonymous namespace, which is a header's mistake, not a source's.
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wno-subobject-linkage>)
+endif()
 if(CRISP_WERROR)
   add_compile_options(-Werror)
 endif()

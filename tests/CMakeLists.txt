@@ -6,13 +6,49 @@ if(CRISP_SANITIZE)
   add_compile_options(-O0)
 endif()
 
+# One precompiled header for every test executable: GoogleTest, Eigen, nlohmann/json and the
+# model and controller headers took most of each test's compile time (5 of 7 s for a small
+# test). Built by a program of its own, without the tests' per-directory definitions (a
+# header built with CRISP_TEST_DIR=a is refused by clang where it is b).
+add_executable(crisp_test_pch pch_donor.cpp)
+target_link_libraries(crisp_test_pch PRIVATE GTest::gtest crisp::core crisp::sim
+                                             nlohmann_json::nlohmann_json)
+target_precompile_headers(crisp_test_pch PRIVATE
+  <algorithm> <array> <atomic> <chrono> <cmath> <cstdint> <cstdio> <cstdlib> <filesystem>
+  <fstream> <functional> <map> <memory> <random> <sstream> <string> <thread> <vector>
+  <Eigen/Dense> <gtest/gtest.h> <nlohmann/json.hpp>
+  <crisp/algorithms/algorithms.hpp> <crisp/algorithms/lie.hpp> <crisp/control/controller.hpp>
+  <crisp/model/urdf_loader.hpp> <crisp/sim/mujoco_plant.hpp>)
+
+# crisp_add_test(NAME SOURCES... [OPTIMIZED] [WHOLE_SUITES SUITE...]): a GoogleTest
+# executable whose tests ctest runs one per process. A suite named in WHOLE_SUITES is one
+# ctest test instead: its fixture's SetUpTestSuite (a simulated log, a benchmark run) is
+# expensive and would be redone by every process. OPTIMIZED keeps the build's optimisation
+# in sanitizer builds (where tests are otherwise compiled at -O0), for tests whose own code
+# does the heavy work; those compile without the shared header, which is built at -O0.
 function(crisp_add_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "OPTIMIZED" "" "WHOLE_SUITES")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE GTest::gtest_main crisp::core crisp::sim)
+  if(arg_OPTIMIZED AND CRISP_SANITIZE)
+    target_compile_options(${name} PRIVATE -O1)
+  else()
+    target_precompile_headers(${name} REUSE_FROM crisp_test_pch)
+  endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE CRISP_DATA_DIR="${CRISP_SOURCE_DATA_DIR}"
                                              CRISP_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  set(filter "*")
+  if(arg_WHOLE_SUITES)
+    list(JOIN arg_WHOLE_SUITES ".*:" whole)
+    set(filter "-${whole}.*")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${filter}" PROPERTIES LABELS unit)
+  foreach(suite ${arg_WHOLE_SUITES})
+    add_test(NAME ${suite} COMMAND ${name} --gtest_filter=${suite}.*)
+    # Long: started first, so a parallel ctest does not end on it alone.
+    set_tests_properties(${suite} PROPERTIES LABELS unit COST 100)
+  endforeach()
 endfunction()
 
 # The heap-allocation counter of the no-allocation tests: replaces malloc, or in sanitizer

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "shell_command.hpp"
+#include "temp_path.hpp"
 
 namespace crisp {
 namespace {
@@ -16,7 +17,7 @@ const std::string kTestArm =
 
 nlohmann::json runJson(const std::string& arguments, int expected_exit) {
   const test::CommandResult run =
-      test::runShell(kTestArm + arguments + " --json 2>" + testing::TempDir() + "can_run_err.txt");
+      test::runShell(kTestArm + arguments + " --json 2>" + test::tempPath("can_run_err.txt"));
   EXPECT_EQ(run.exit_code, expected_exit) << run.out;
   return nlohmann::json::parse(run.out);
 }

@@ -13,7 +13,7 @@ target_include_directories(test_soak PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_compile_definitions(test_soak PRIVATE CRISP_BINARY="$<TARGET_FILE:crisp>")
 add_dependencies(test_soak crisp)
 add_test(NAME soak_short COMMAND test_soak)
-set_tests_properties(soak_short PROPERTIES LABELS soak TIMEOUT 180)
+set_tests_properties(soak_short PROPERTIES LABELS soak TIMEOUT 180 COST 100)
 
 # The fault-injecting backend wrapper on its own; it allocates nothing per tick either.
 crisp_add_test(test_fault_injecting_backend test_fault_injecting_backend.cpp)

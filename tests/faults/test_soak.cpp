@@ -12,12 +12,13 @@
 #include <string>
 
 #include "shell_command.hpp"
+#include "temp_path.hpp"
 
 namespace crisp {
 namespace {
 
 TEST(Soak, ThirtySecondsRealTimeEveryTickLogged) {
-  const std::string log = testing::TempDir() + "crisp_soak_short.csv";
+  const std::string log = test::tempPath("soak_short.csv");
   const test::CommandResult run = test::runShell(
       std::string(CRISP_BINARY) +
       " run --robot fr3 --demo figure-eight --target-rate 30 --duration 30 --memory-interval 10"

@@ -72,4 +72,5 @@ target_link_libraries(test_fuzz_findings PRIVATE GTest::gtest_main crisp::loop c
                                                  crisp::can crisp::identify)
 target_include_directories(test_fuzz_findings PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_fuzz_findings PRIVATE CRISP_DATA_DIR="${CRISP_SOURCE_DATA_DIR}")
+target_precompile_headers(test_fuzz_findings REUSE_FROM crisp_test_pch)
 gtest_discover_tests(test_fuzz_findings DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

@@ -16,10 +16,18 @@ using identify::LogError;
 using identify::LogReadOptions;
 using identify::readJointLog;
 
+// Appends ",<prefix><j>" piece by piece: "," + std::string(prefix) + ... trips GCC 12's
+// memcpy false positives (-Wrestrict, -Wstringop-overflow: GCC bug 105329) at -O3.
+void appendColumn(std::string& line, const char* prefix, int j) {
+  line += ',';
+  line += prefix;
+  line += std::to_string(j);
+}
+
 std::string header(int n, const std::string& extra = "") {
   std::string h = "t";
   for (const char* prefix : {"q", "qd", "tau"})
-    for (int j = 1; j <= n; ++j) h += "," + std::string(prefix) + std::to_string(j);
+    for (int j = 1; j <= n; ++j) appendColumn(h, prefix, j);
   return h + extra;
 }
 
@@ -88,7 +96,7 @@ TEST_F(JointLogTest, ColumnsMayComeInAnyOrder) {
   for (int j = 1; j <= 7; ++j) head += "tau" + std::to_string(j) + ",";
   head += "t";
   for (const char* prefix : {"q", "qd"})
-    for (int j = 1; j <= 7; ++j) head += "," + std::string(prefix) + std::to_string(j);
+    for (int j = 1; j <= 7; ++j) appendColumn(head, prefix, j);
   const std::string path = write(head, 250, [](int i, const std::string&) {
     std::ostringstream out;
     for (int j = 0; j < 7; ++j) out << i + 0.5 * j << ",";

@@ -15,16 +15,6 @@ target_link_libraries(test_loop_sim PRIVATE crisp::loop crisp::presets)
 crisp_add_test(test_loop_allocation test_loop_allocation.cpp)
 target_link_libraries(test_loop_allocation PRIVATE crisp_allocation_counter crisp::loop crisp::presets)
 
-# The thread crossings under ThreadSanitizer: in a build configured with
-# -DCRISP_SANITIZE=thread, `ctest -L tsan` runs these binaries whole.
-if(CRISP_SANITIZE MATCHES "thread")
-  foreach(binary test_mailbox test_loop)
-    add_test(NAME tsan_${binary} COMMAND ${binary})
-    set_tests_properties(tsan_${binary} PROPERTIES LABELS tsan
-                         ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1 second_deadlock_stack=1")
-  endforeach()
-endif()
-
 # `crisp run` through the binary, as users' scripts see it.
 crisp_add_test(test_run_cli test_run_cli.cpp)
 target_link_libraries(test_run_cli PRIVATE nlohmann_json::nlohmann_json)
@@ -33,7 +23,7 @@ add_dependencies(test_run_cli crisp)
 
 # `crisp bench controllers` tracking part through the binary: presets reach random targets,
 # the torque rate limit holds, the JSON and the SVG figure.
-crisp_add_test(test_bench_tracking test_bench_tracking.cpp)
+crisp_add_test(test_bench_tracking test_bench_tracking.cpp WHOLE_SUITES BenchTracking)
 target_link_libraries(test_bench_tracking PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(test_bench_tracking PRIVATE CRISP_BINARY="$<TARGET_FILE:crisp>")
 add_dependencies(test_bench_tracking crisp)

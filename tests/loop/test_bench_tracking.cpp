@@ -6,6 +6,7 @@
 
 #include <sys/wait.h>
 #include "shell_command.hpp"
+#include "temp_path.hpp"
 
 #include <array>
 #include <cmath>
@@ -65,7 +66,7 @@ class BenchTracking : public testing::Test {
   // One run shared by the tests: 4 targets held the default 3 s (the steady state is the
   // hold's last 0.5 s), 8 s of figure-eight (one loop) per rate; about 2 s of wall time.
   static void SetUpTestSuite() {
-    plot_ = testing::TempDir() + "crisp_bench_tracking.svg";
+    plot_ = test::tempPath("bench_tracking.svg");
     std::remove(plot_.c_str());
     const CommandResult run = crisp(
         "bench controllers --robot fr3 --ticks 1000 --targets 4 --hold 3 --seed 4 "

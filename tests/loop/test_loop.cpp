@@ -13,6 +13,7 @@
 #include "crisp/loop/control_loop.hpp"
 #include "crisp/loop/log_writer.hpp"
 #include "loop_test_support.hpp"
+#include "temp_path.hpp"
 
 namespace crisp::loop {
 namespace {
@@ -428,7 +429,7 @@ TEST(ControlLoop, ConcurrentPublishersAt10kHzCrossWhole) {
   f.config.rate_hz = 1000.0;
   f.config.log_capacity = 1 << 12;
   ControlLoop loop(f.model, f.backend, f.law, f.config);
-  const std::string path = testing::TempDir() + "crisp_loop_concurrent.csv";
+  const std::string path = test::tempPath("loop_concurrent.csv");
   LogWriter writer(path, 7, *loop.logRing());
   writer.start();
   loop.start();
@@ -527,7 +528,7 @@ TEST(LogWriter, OneRowPerTickThatParsesBack) {
   f.config.log_capacity = 64;  // smaller than the run: the writer drains while it runs
   f.backend.state_.qd = VectorX::Constant(7, 0.1);
   ControlLoop loop(f.model, f.backend, f.law, f.config);
-  const std::string path = testing::TempDir() + "crisp_loop_log.csv";
+  const std::string path = test::tempPath("loop_log.csv");
   LogWriter writer(path, 7, *loop.logRing());
   writer.start();
   loop.start();

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "shell_command.hpp"
+#include "temp_path.hpp"
 
 extern char** environ;
 
@@ -36,13 +37,13 @@ CommandResult crisp(const std::string& arguments, const std::string& input = "",
 // stdout only, parsed.
 nlohmann::json runJson(const std::string& arguments, int expected_exit = 0,
                        const std::string& input = "") {
-  const std::string err = testing::TempDir() + "crisp_run_stderr.txt";
+  const std::string err = test::tempPath("run_stderr.txt");
   const CommandResult run = crisp(arguments + " --json", input, err);
   EXPECT_EQ(run.exit_code, expected_exit) << run.out;
   return nlohmann::json::parse(run.out);
 }
 
-std::string temp(const std::string& name) { return testing::TempDir() + name; }
+std::string temp(const std::string& name) { return test::tempPath(name); }
 
 void writeFile(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "preset_test_support.hpp"
+#include "temp_path.hpp"
 
 namespace crisp::test {
 namespace {
@@ -12,7 +13,7 @@ class PresetErrors : public ::testing::Test {
  protected:
   void SetUp() override {
     const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    path_ = ::testing::TempDir() + "crisp_preset_" + name + ".yaml";
+    path_ = test::tempPath("preset_" + name + ".yaml");
   }
   std::string write(const std::string& text) {
     std::ofstream(path_) << text;
