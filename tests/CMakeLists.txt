@@ -54,7 +54,8 @@ endfunction()
 # The heap-allocation counter of the no-allocation tests: replaces malloc, or in sanitizer
 # builds (whose allocators cannot be replaced) uses their allocation hooks.
 add_library(crisp_allocation_counter OBJECT allocation_counter.cpp)
-target_include_directories(crisp_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(crisp_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                                                   PRIVATE ${CMAKE_SOURCE_DIR}/libcrisp/include)
 if(CRISP_SANITIZE)
   target_compile_definitions(crisp_allocation_counter PRIVATE CRISP_SANITIZER_ALLOCATOR=1)
 endif()

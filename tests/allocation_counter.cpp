@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <new>
 
+#include "crisp/sanitizer_build.hpp"
+
 #if CRISP_SANITIZER_ALLOCATOR
 #include <sanitizer/allocator_interface.h>
 #endif
@@ -36,8 +38,7 @@ void onFree(const volatile void*) {}
     __sanitizer_install_malloc_and_free_hooks(onAllocation, onFree);
 }  // namespace
 
-#if defined(__has_feature)
-#if __has_feature(thread_sanitizer)
+#if CRISP_THREAD_SANITIZER
 // ThreadSanitizer (LLVM 14) calls no hook for the C aligned allocators, which MuJoCo uses;
 // its interceptors are weak aliases of __interceptor_*, so these wrap them.
 extern "C" {
@@ -58,7 +59,6 @@ void* memalign(std::size_t alignment, std::size_t size) {
   return __interceptor_memalign(alignment, size);
 }
 }
-#endif
 #endif
 #else
 extern "C" {

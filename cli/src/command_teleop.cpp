@@ -27,6 +27,7 @@
 #include "crisp/loop/signals_blocked.hpp"
 #include "crisp/presets/presets.hpp"
 #include "crisp/sim/mujoco_plant.hpp"
+#include "crisp/sim/plant_hand.hpp"
 #include "crisp/teleop/contact_tap.hpp"
 #include "crisp/teleop/coupled_backend.hpp"
 #include "crisp/teleop/leader_law.hpp"
@@ -287,18 +288,6 @@ void installTeleopStopHandlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
-// The simulated leader's external wrench is where the virtual operator's hand pushes.
-class PlantHand final : public teleop::HandActuator {
- public:
-  explicit PlantHand(sim::MujocoPlant& plant) : plant_(plant) {}
-  void applyHandWrench(const Vector6& wrench) noexcept override {
-    plant_.setExternalWrench(wrench);
-  }
-
- private:
-  sim::MujocoPlant& plant_;
-};
-
 json armJson(const Arm& arm, const loop::ControlLoop& loop, const char* role, json& faults) {
   const loop::LoopStatistics& s = loop.statistics();
   loop::TickRecord last;
@@ -451,7 +440,7 @@ int teleopCommand(TeleopOptions o) {
 
   // The virtual operator.
   std::unique_ptr<teleop::VirtualOperator> op;
-  std::unique_ptr<PlantHand> hand;
+  std::unique_ptr<sim::PlantHand> hand;
   if (has_operator) {  // only with a simulated leader: on CAN a person guides it
     teleop::OperatorConfig oc;
     try {
@@ -471,7 +460,7 @@ int teleopCommand(TeleopOptions o) {
       oc.press_direction = out.norm() > 1e-6 ? Vector3d(out.normalized()) : Vector3d::UnitX();
     }
     op = std::make_unique<teleop::VirtualOperator>(oc, leader.start_pose);
-    hand = std::make_unique<PlantHand>(*leader.sim);
+    hand = std::make_unique<sim::PlantHand>(*leader.sim);
   }
 
   // Coupling.

@@ -34,15 +34,6 @@ void copyVector(const VectorX& from, double* to, int n) noexcept {
   for (int i = 0; i < n; ++i) to[i] = i < from.size() ? from[i] : 0.0;
 }
 
-void copyPose(const Transform& pose, double* position, double* quaternion) noexcept {
-  for (int i = 0; i < 3; ++i) position[i] = pose.translation[i];
-  const Eigen::Quaterniond q(pose.rotation);
-  quaternion[0] = q.x();
-  quaternion[1] = q.y();
-  quaternion[2] = q.z();
-  quaternion[3] = q.w();
-}
-
 // Touches the stack the loop will use, so that its pages fault in before the first tick.
 __attribute__((noinline)) void prefaultStack() noexcept {
   volatile unsigned char stack[64 * 1024];

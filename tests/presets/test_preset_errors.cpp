@@ -1,6 +1,7 @@
 // Every kind of bad preset is refused with a message naming the file, the line, the key and
 // what was expected (or the closest known key); nothing is loaded.
 #include <filesystem>
+#include <sstream>
 
 #include "preset_test_support.hpp"
 #include "temp_path.hpp"
@@ -45,6 +46,39 @@ TEST_F(PresetErrors, KeyOutsideItsGroupSuggestsTheGroup) {
             path_ +
                 ":3: unknown parameter 'nullspace.weights.fr3_joint2'; did you mean "
                 "'nullspace.weights.fr3_joint2.value'?");
+}
+
+// Anchors aliased inside anchors: a few kilobytes that expand to billions of entries (a
+// fuzz_preset finding: 1 GB for one 4 kB file). Refused at the line where the walk passes its
+// limit, whichever walk meets it first: the search for ROS 2 blocks (wide: 60 aliases per map,
+// 4 levels) or the flattening of nested keys (deep: 10 per map, 10 levels).
+std::string aliasBomb(int width, int levels) {
+  std::ostringstream text;
+  text << "l0: &l0 {";
+  for (int i = 0; i < width; ++i) text << (i ? ", k" : "k") << i << ": 1";
+  text << "}\n";
+  for (int level = 1; level < levels; ++level) {
+    text << "l" << level << ": &l" << level << " {";
+    for (int i = 0; i < width; ++i) text << (i ? ", a" : "a") << i << ": *l" << level - 1;
+    text << "}\n";
+  }
+  return text.str();
+}
+
+TEST_F(PresetErrors, AliasesThatExpandBeyondAnyPresetAreRefused) {
+  for (const auto& [width, levels] : {std::pair{60, 4}, std::pair{10, 10}}) {
+    const std::string text = aliasBomb(width, levels);
+    ASSERT_LT(text.size(), 8000u);
+    const std::string error = errorOf(text);
+    EXPECT_EQ(error.rfind(path_ + ":", 0), 0u) << error;
+    EXPECT_NE(error.find("more than 100000 entries once YAML aliases are expanded"),
+              std::string::npos)
+        << error;
+  }
+  // Aliases as presets use them are fine: one value for three gains.
+  const presets::LoadedPreset loaded =
+      presets::loadPresetFile(write("task: {k_pos_x: &k 420, k_pos_y: *k, k_pos_z: *k}\n"), fr3());
+  EXPECT_EQ(loaded.parameters.task.stiffness[2], 420.0);
 }
 
 TEST_F(PresetErrors, FarFromAnyKeyNoSuggestion) {

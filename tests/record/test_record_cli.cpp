@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "crisp/sanitizer_build.hpp"
 #include "record_test_support.hpp"
 
 namespace crisp {
@@ -133,11 +134,9 @@ TEST(RecordCli, UnwritableFolderIsAClearFailureBeforeTheRun) {
 }
 
 TEST(RecordCli, AFailedWriteLosesTheEpisodeLoudlyAndTheRunGoesOn) {
-#if defined(__has_feature)
-#if __has_feature(thread_sanitizer)
+#if CRISP_THREAD_SANITIZER
   GTEST_SKIP() << "ulimit -f makes ThreadSanitizer's runtime fault (SIGBUS in its shadow "
                   "memory) before crisp starts; the other builds run this test";
-#endif
 #endif
   // A file size limit (ulimit -f, in KiB; SIGXFSZ ignored so that write fails with EFBIG)
   // lets the file start and one demo in, then refuses what follows.

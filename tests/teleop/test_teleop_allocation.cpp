@@ -12,6 +12,7 @@
 #include "crisp/loop/control_loop.hpp"
 #include "crisp/presets/presets.hpp"
 #include "crisp/sim/mujoco_plant.hpp"
+#include "crisp/sim/plant_hand.hpp"
 #include "crisp/teleop/contact_tap.hpp"
 #include "crisp/teleop/coupled_backend.hpp"
 #include "crisp/teleop/leader_law.hpp"
@@ -22,17 +23,6 @@
 
 namespace crisp::teleop {
 namespace {
-
-class PlantHand final : public HandActuator {
- public:
-  explicit PlantHand(sim::MujocoPlant& plant) : plant_(plant) {}
-  void applyHandWrench(const Vector6& wrench) noexcept override {
-    plant_.setExternalWrench(wrench);
-  }
-
- private:
-  sim::MujocoPlant& plant_;
-};
 
 std::unique_ptr<sim::MujocoPlant> makePlant(const Model& model, const std::string& scene,
                                             const control::FrictionParameters& friction) {
@@ -71,7 +61,7 @@ TEST(TeleopAllocation, PressStreamFeedbackRecordAndFaultAllocateNothingOnTheLoop
   operator_config.path = OperatorPath::kPress;
   operator_config.press_depth = 0.2;
   VirtualOperator op(operator_config, start);
-  PlantHand hand(*leader_plant);
+  sim::PlantHand hand(*leader_plant);
 
   BridgeConfig bridge_config;
   bridge_config.feedback = leader_parameters.feedback;

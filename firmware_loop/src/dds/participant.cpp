@@ -4,16 +4,11 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "crisp/sanitizer_build.hpp"
+
 // Cyclone DDS synchronises its own threads with atomics that ThreadSanitizer cannot see (the
 // library is not instrumented), so it reports races inside libddsc that are not crisp's.
-#if defined(__SANITIZE_THREAD__)
-#define CRISP_THREAD_SANITIZER 1
-#elif defined(__has_feature)
-#if __has_feature(thread_sanitizer)
-#define CRISP_THREAD_SANITIZER 1
-#endif
-#endif
-#ifdef CRISP_THREAD_SANITIZER
+#if CRISP_THREAD_SANITIZER
 extern "C" const char* __tsan_default_suppressions() { return "race:libddsc.so\n"; }
 #endif
 

@@ -6,17 +6,12 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "crisp/sanitizer_build.hpp"
+
 // After a failed H5Fclose (a full disk) HDF5 keeps what it allocated for that file, and its
 // shutdown at exit is off (see prepareHdf5): HDF5's memory, not a leak of ours. LeakSanitizer
 // takes its suppressions from this function in every program that links the recorder.
-#if defined(__SANITIZE_ADDRESS__)
-#define CRISP_LEAK_CHECKED 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define CRISP_LEAK_CHECKED 1
-#endif
-#endif
-#ifdef CRISP_LEAK_CHECKED
+#if CRISP_ADDRESS_SANITIZER
 extern "C" const char* __lsan_default_suppressions() { return "leak:libhdf5_serial.so\n"; }
 #endif
 

@@ -6,18 +6,12 @@
 
 #include "crisp/algorithms/algorithms.hpp"
 #include "crisp/algorithms/lie.hpp"
+#include "crisp/loop/tick_record.hpp"
 
 namespace crisp::teleop {
 namespace {
 
-void copyPose(const Transform& pose, double* position, double* quaternion) noexcept {
-  for (int i = 0; i < 3; ++i) position[i] = pose.translation[i];
-  const Eigen::Quaterniond q(pose.rotation);
-  quaternion[0] = q.x();
-  quaternion[1] = q.y();
-  quaternion[2] = q.z();
-  quaternion[3] = q.w();
-}
+using loop::copyPose;
 
 // As the controller's feedback term applies it: the norm shrinks by the band, direction kept.
 Vector3d deadband(const Vector3d& x, double band) noexcept {

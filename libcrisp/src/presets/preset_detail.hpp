@@ -28,6 +28,22 @@ struct Entry {
 void rejectBlockComma(const std::string& text, const std::string& source);
 // Parses one YAML document; syntax errors become PresetErrors with the line.
 YAML::Node parseYaml(const std::string& text, const std::string& source);
+// How many map entries a walk over one YAML document may visit. yaml-cpp keeps an alias as
+// the node it names, so a walk visits an aliased map once per alias: a few kilobytes of
+// anchors aliased inside anchors expand to billions of entries (found by fuzz_preset: 1 GB
+// from a 4 kB file). Presets have a few hundred entries; the walks stop at this many.
+class WalkBudget {
+ public:
+  static constexpr int kMaxEntries = 100000;
+  explicit WalkBudget(const std::string& source) : source_(source) {}
+  // One more entry, at `line`; throws PresetError naming the file and line past the limit.
+  void spend(int line);
+
+ private:
+  const std::string& source_;
+  int left_ = kMaxEntries;
+};
+
 // The leaves of a map, nested keys joined with dots (`task: {k_pos_x: 1}` and
 // `task.k_pos_x: 1` give the same entry). Empty maps give nothing. A key given twice
 // (nested and dotted alike) is an error naming both lines.
@@ -75,7 +91,7 @@ std::size_t editDistance(const std::string& a, const std::string& b,
                          std::size_t limit = static_cast<std::size_t>(-1));
 
 // The ROS 2 parameter file shape: a map somewhere below the root holds ros__parameters.
-bool isRos2ParameterFile(const YAML::Node& root);
+bool isRos2ParameterFile(const YAML::Node& root, const std::string& source);
 
 struct Ros2Selection {
   std::string controller;  // node path of the controller read, e.g. "cartesian_controller"

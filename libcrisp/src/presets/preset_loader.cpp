@@ -69,7 +69,7 @@ void applyText(ApplyState& state, const std::string& text, const LoadOptions& op
   }
   result.source = source;
   std::vector<Entry> entries;
-  if (root.IsMap() && detail::isRos2ParameterFile(root)) {
+  if (root.IsMap() && detail::isRos2ParameterFile(root, source)) {
     const detail::Ros2Selection selection =
         detail::selectRos2Controller(root, source, options.controller);
     result.shape = FileShape::kRos2;

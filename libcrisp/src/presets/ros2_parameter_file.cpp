@@ -36,9 +36,10 @@ std::vector<std::string> pathComponents(const std::string& key) {
 }
 
 void findBlocks(const YAML::Node& map, std::vector<std::string> path, int depth,
-                std::vector<Block>& blocks) {
+                std::vector<Block>& blocks, WalkBudget& budget) {
   if (!map.IsMap() || depth > kMaxDepth) return;
   for (const auto& item : map) {
+    budget.spend(item.first.Mark().line + 1);
     if (!item.first.IsScalar()) continue;
     std::vector<std::string> child = path;
     for (std::string& part : pathComponents(item.first.Scalar())) child.push_back(part);
@@ -48,7 +49,7 @@ void findBlocks(const YAML::Node& map, std::vector<std::string> path, int depth,
       blocks.push_back({joined, child.empty() ? "" : child.back(), item.second[kParametersKey],
                         item.first.Mark().line + 1});
     } else {
-      findBlocks(item.second, child, depth + 1, blocks);
+      findBlocks(item.second, child, depth + 1, blocks, budget);
     }
   }
 }
@@ -82,16 +83,18 @@ std::string listBlocks(const std::vector<const Block*>& blocks) {
 
 }  // namespace
 
-bool isRos2ParameterFile(const YAML::Node& root) {
+bool isRos2ParameterFile(const YAML::Node& root, const std::string& source) {
   std::vector<Block> blocks;
-  findBlocks(root, {}, 0, blocks);
+  WalkBudget budget(source);
+  findBlocks(root, {}, 0, blocks, budget);
   return !blocks.empty();
 }
 
 Ros2Selection selectRos2Controller(const YAML::Node& root, const std::string& source,
                                    const std::string& wanted) {
   std::vector<Block> blocks;
-  findBlocks(root, {}, 0, blocks);
+  WalkBudget budget(source);
+  findBlocks(root, {}, 0, blocks, budget);
 
   Ros2Selection selection;
   std::vector<const Block*> controllers;  // every block but the manager

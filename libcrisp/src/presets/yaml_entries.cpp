@@ -32,17 +32,26 @@ YAML::Node parseYaml(const std::string& text, const std::string& source) {
   return documents.empty() ? YAML::Node() : documents.front();
 }
 
+void WalkBudget::spend(int line) {
+  if (--left_ >= 0) return;
+  fail(source_, line,
+       "more than " + std::to_string(kMaxEntries) +
+           " entries once YAML aliases are expanded (an alias of a map holding aliases repeats "
+           "all of them); a preset has a few hundred");
+}
+
 namespace {
 
 void collect(const YAML::Node& map, const std::string& source, const std::string& prefix,
-             std::vector<Entry>& entries, std::map<std::string, int>& lines) {
+             std::vector<Entry>& entries, std::map<std::string, int>& lines, WalkBudget& budget) {
   for (const auto& item : map) {
     const int line = item.first.Mark().line + 1;
+    budget.spend(line);
     if (!item.first.IsScalar()) fail(source, line, "a key must be a plain name");
     const std::string name =
         prefix.empty() ? item.first.Scalar() : prefix + "." + item.first.Scalar();
     if (item.second.IsMap()) {
-      collect(item.second, source, name, entries, lines);
+      collect(item.second, source, name, entries, lines, budget);
       continue;
     }
     const auto [previous, inserted] = lines.emplace(name, line);
@@ -61,7 +70,8 @@ std::vector<Entry> flatten(const YAML::Node& map, const std::string& source,
                            const std::string& prefix) {
   std::vector<Entry> entries;
   std::map<std::string, int> lines;
-  if (map.IsMap()) collect(map, source, prefix, entries, lines);
+  WalkBudget budget(source);
+  if (map.IsMap()) collect(map, source, prefix, entries, lines, budget);
   return entries;
 }
 

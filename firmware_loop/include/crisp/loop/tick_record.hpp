@@ -40,4 +40,14 @@ struct TickRecord {
   double compute_us = 0;  // wake-up to torque written
 };
 
+// Writes a pose as the records keep it: position, then the quaternion x y z w.
+inline void copyPose(const Transform& pose, double* position, double* quaternion) noexcept {
+  for (int i = 0; i < 3; ++i) position[i] = pose.translation[i];
+  const Eigen::Quaterniond q(pose.rotation);
+  quaternion[0] = q.x();
+  quaternion[1] = q.y();
+  quaternion[2] = q.z();
+  quaternion[3] = q.w();
+}
+
 }  // namespace crisp::loop
