@@ -101,8 +101,11 @@ TEST(FuzzFindings, CommaStartingAValueInTheCanMapAndTheFrictionPreset) {
 
 TEST(FuzzFindings, PresetCommaStartingAValue) {
   const Model& model = fuzz::fr3Model();
+  // "!x," and "&a,": a tag's or an anchor's name ends at the ',' (found in a later run of
+  // fuzz_preset, after 257,168 inputs: a timeout in YAML::LoadAll with 2.7 GB allocated).
   for (const char* text : {",", "# a comment\n,", "task:\n  k_pos_x: 600\n---\n,", "&a ,", "[1], x",
-                           "'x',", "{a: 1},"}) {
+                           "'x',", "{a: 1},", "!x,", "!x, 0", "&a,", "!!str,", "!,",
+                           "# c\n !smax_tau:394, 0", "!<tag:yaml.org,2002:str>,"}) {
     try {
       presets::loadPresetText(text, "preset.yaml", model);
       ADD_FAILURE() << "no error for '" << text << "'";
@@ -117,7 +120,8 @@ TEST(FuzzFindings, PresetCommaStartingAValue) {
   // A ',' inside a plain scalar, a quoted one, in a flow list or a block scalar is text.
   const presets::LoadedPreset loaded = presets::loadPresetText(
       "description: soft, slow\ntask: {k_pos_x: 600, k_pos_y: 600}\n"
-      "nullspace.weights: [1, 1, 1, 1, 1, 1, 1]\nlog: {note: ','}\n",
+      "nullspace.weights: [1, 1, 1, 1, 1, 1, 1]\nlog: {note: ','}\n"
+      "task.k_pos_z: !!float 600\ntask.k_rot_x: !<tag:yaml.org,2002:float> 30\n",
       "preset.yaml", model);
   EXPECT_EQ(loaded.description, "soft, slow");
   presets::LoadedPreset preset = loaded;

@@ -11,6 +11,7 @@ bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 bool endsToken(const std::string& text, std::size_t i) {
   return i >= text.size() || isSpace(text[i]) || text[i] == '\n';
 }
+bool isFlowIndicator(char c) { return c == ',' || c == '[' || c == ']' || c == '{' || c == '}'; }
 
 }  // namespace
 
@@ -85,7 +86,13 @@ int blockCommaLine(const std::string& text) {
     } else if (text.compare(i, 3, "---") == 0 && endsToken(text, i + 3)) {
       i += 3;
     } else if (c == '!' || c == '&' || c == '*') {
-      while (!endsToken(text, i)) ++i;  // tag, anchor or alias: a node may follow
+      // Tag, anchor or alias: a node may follow. Its name ends at a blank or at a flow
+      // indicator (YAML 1.2: no , [ ] { } in one), so "&a," and "!x," end in a ',' that
+      // starts a value (fuzz_preset: "!x," hung yaml-cpp). Verbatim tags: !<...>.
+      if (c == '!' && i + 1 < text.size() && text[i + 1] == '<') {
+        while (i < text.size() && text[i] != '>' && text[i] != '\n') ++i;
+      }
+      while (!endsToken(text, i) && !isFlowIndicator(text[i])) ++i;
     } else if (c == '|' || c == '>') {
       block_indent = line_indent;
       while (i < text.size() && text[i] != '\n') ++i;

@@ -4,8 +4,9 @@
 // yaml-cpp 0.7 (Debian 12) never returns from a document with a ',' token outside [ ] and
 // { } at its top (",", "&a ,", "# x\n,", "[1], x", "'x',"): it allocates until memory runs
 // out. Outside flow collections a ',' that is not inside a plain scalar is not YAML, so the
-// check finds every such ',' first. It follows flow brackets, quotes, comments and block
-// scalars; inside plain scalars a ',' is text. Found by fuzzing (tests/fuzz).
+// check finds every such ',' first, including one right after a tag or an anchor ("!x,",
+// "&a,"). It follows flow brackets, quotes, comments, block scalars, tags and anchors; inside
+// plain scalars a ',' is text. Found by fuzzing (tests/fuzz).
 #include <string>
 
 namespace crisp::presets {

@@ -1,0 +1,2 @@
+# overr original PyDDDDDDDDDDDDDDDDDDDDDDDDDDDDDDDDDDDDDDDDDDDDDvariable_max_stiffness:DDDDDDDDDDDDDDDDDDDDDDDDDDDDWthon clierollers.m
+ !smax_tau:394, 0
