@@ -10,6 +10,7 @@
 #include "crisp/loop/target_stream.hpp"
 #include "crisp/model/urdf_loader.hpp"
 #include "crisp/presets/presets.hpp"
+#include "crisp/presets/yaml_text_check.hpp"
 #include "fuzz_support.hpp"
 #include "idle_loop.hpp"
 
@@ -103,9 +104,13 @@ TEST(FuzzFindings, PresetCommaStartingAValue) {
   const Model& model = fuzz::fr3Model();
   // "!x," and "&a,": a tag's or an anchor's name ends at the ',' (found in a later run of
   // fuzz_preset, after 257,168 inputs: a timeout in YAML::LoadAll with 2.7 GB allocated).
-  for (const char* text : {",", "# a comment\n,", "task:\n  k_pos_x: 600\n---\n,", "&a ,", "[1], x",
-                           "'x',", "{a: 1},", "!x,", "!x, 0", "&a,", "!!str,", "!,",
-                           "# c\n !smax_tau:394, 0", "!<tag:yaml.org,2002:str>,"}) {
+  const char* const refused[] = {
+      ",", "# a comment\n,", "task:\n  k_pos_x: 600\n---\n,", "&a ,", "[1], x", "'x',", "{a: 1},",
+      "!x,", "!x, 0", "&a,", "!!str,", "!,", "# c\n !smax_tau:394, 0", "!<tag:yaml.org,2002:str>,",
+      // Inside [ ] a quote in a plain scalar is text, and the ']' closes the list (fuzz_preset
+      // after 79,208 inputs: "[m'],", a timeout in YAML::LoadAll).
+      "[m'],", "[a\"],", "{a'},", "[:'],", "[m'x], y']", "{\"a\":'b]'}, x", "[a 'b', c], d"};
+  for (const char* text : refused) {
     try {
       presets::loadPresetText(text, "preset.yaml", model);
       ADD_FAILURE() << "no error for '" << text << "'";
@@ -126,6 +131,11 @@ TEST(FuzzFindings, PresetCommaStartingAValue) {
   EXPECT_EQ(loaded.description, "soft, slow");
   presets::LoadedPreset preset = loaded;
   EXPECT_THROW(presets::setParameter(preset, "task.k_pos_x", ",", model), presets::PresetError);
+  // Quoted items of a flow list start where a node starts: after [ , ': ' and a tag, an
+  // anchor, a quoted key's ':' or a '? '. Their ] and , are text.
+  EXPECT_EQ(presets::blockCommaLine("notes: ['a], b', !!str 'c], d', &n \"e], f\",\n"
+                                    "  {\"g\":'h], i'}, x: 'j], k', ? 'l]' : m]\n"),
+            0);
 }
 
 // fuzz_target_jsonl: a line nested 100000 deep overflowed the stack (nlohmann's dump of the

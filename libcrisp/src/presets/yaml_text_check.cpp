@@ -18,6 +18,10 @@ bool isFlowIndicator(char c) { return c == ',' || c == '[' || c == ']' || c == '
 int blockCommaLine(const std::string& text) {
   int depth = 0;         // [ { nesting
   bool at_start = true;  // the next character starts a node (block context)
+  // Inside [ ] and { }: the next character starts a node (after [ { , and a value's ':'),
+  // and whether the token before was quoted or bracketed (a ':' right after it is a value).
+  bool flow_start = false;
+  bool after_json_node = false;
   int line = 1;
   int line_indent = 0;    // indentation of the current line
   int block_indent = -1;  // >= 0: inside a block scalar of lines indented more than this
@@ -47,7 +51,8 @@ int blockCommaLine(const std::string& text) {
       while (i < text.size() && text[i] != '\n') ++i;
       continue;
     }
-    if ((c == '"' || c == '\'') && (depth > 0 || at_start)) {
+    // A quote opens a scalar only where a node starts: in "[m'], x" the ' is plain text.
+    if ((c == '"' || c == '\'') && (depth > 0 ? flow_start : at_start)) {
       for (++i; i < text.size(); ++i) {
         if (text[i] == '\n') ++line;
         if (c == '"' && text[i] == '\\') {
@@ -63,11 +68,34 @@ int blockCommaLine(const std::string& text) {
       }
       ++i;
       at_start = true;  // what follows a quoted scalar is a new token, not its text
+      flow_start = false;
+      after_json_node = true;
       continue;
     }
     if (depth > 0) {
-      if (c == '[' || c == '{') ++depth;
-      if ((c == ']' || c == '}') && --depth == 0) at_start = true;  // as after a quote
+      const bool json_value = after_json_node;
+      after_json_node = false;
+      if (c == '[' || c == '{' || c == ',') {
+        if (c != ',') ++depth;
+        flow_start = true;
+      } else if (c == ']' || c == '}') {
+        if (--depth == 0) at_start = true;  // as after a quote
+        flow_start = false;
+        after_json_node = true;
+      } else if ((c == ':' || c == '?') &&
+                 (endsToken(text, i + 1) || isFlowIndicator(text[i + 1]) ||
+                  (c == ':' && json_value))) {
+        flow_start = true;  // a key's value, or a complex key: a node follows
+      } else if (flow_start && (c == '!' || c == '&')) {
+        // A tag or an anchor: the node follows it.
+        if (c == '!' && i + 1 < text.size() && text[i + 1] == '<') {
+          while (i < text.size() && text[i] != '>' && text[i] != '\n') ++i;
+        }
+        while (!endsToken(text, i) && !isFlowIndicator(text[i])) ++i;
+        continue;
+      } else {
+        flow_start = false;  // a plain scalar or an alias
+      }
       ++i;
       continue;
     }
@@ -80,6 +108,7 @@ int blockCommaLine(const std::string& text) {
     if (c == ',') return line;
     if (c == '[' || c == '{') {
       ++depth;
+      flow_start = true;
       ++i;
     } else if ((c == '-' || c == '?' || c == ':') && endsToken(text, i + 1)) {
       ++i;  // sequence entry, complex key, value: a node follows

@@ -6,7 +6,8 @@
 // out. Outside flow collections a ',' that is not inside a plain scalar is not YAML, so the
 // check finds every such ',' first, including one right after a tag or an anchor ("!x,",
 // "&a,"). It follows flow brackets, quotes, comments, block scalars, tags and anchors; inside
-// plain scalars a ',' is text. Found by fuzzing (tests/fuzz).
+// plain scalars a ',' is text, and so is a quote ("[m'], x": the ' belongs to the plain
+// scalar m', the ']' closes the list). Found by fuzzing (tests/fuzz).
 #include <string>
 
 namespace crisp::presets {
