@@ -74,3 +74,7 @@ target_include_directories(test_fuzz_findings PRIVATE ${CMAKE_CURRENT_SOURCE_DIR
 target_compile_definitions(test_fuzz_findings PRIVATE CRISP_DATA_DIR="${CRISP_SOURCE_DATA_DIR}")
 target_precompile_headers(test_fuzz_findings REUSE_FROM crisp_test_pch)
 gtest_discover_tests(test_fuzz_findings DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# blockCommaLine against yaml-cpp on every short text (a tool, not a test: minutes per run).
+add_executable(yaml_check_enumeration EXCLUDE_FROM_ALL yaml_check_enumeration.cpp)
+target_link_libraries(yaml_check_enumeration PRIVATE crisp::presets yaml-cpp)

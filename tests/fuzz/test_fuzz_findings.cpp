@@ -109,7 +109,9 @@ TEST(FuzzFindings, PresetCommaStartingAValue) {
       "!x,", "!x, 0", "&a,", "!!str,", "!,", "# c\n !smax_tau:394, 0", "!<tag:yaml.org,2002:str>,",
       // Inside [ ] a quote in a plain scalar is text, and the ']' closes the list (fuzz_preset
       // after 79,208 inputs: "[m'],", a timeout in YAML::LoadAll).
-      "[m'],", "[a\"],", "{a'},", "[:'],", "[m'x], y']", "{\"a\":'b]'}, x", "[a 'b', c], d"};
+      "[m'],", "[a\"],", "{a'},", "[:'],", "[m'x], y']", "{\"a\":'b]'}, x", "[a 'b', c], d",
+      // A tag's name ends at a character outside URIs: !a"b" is the tag !a and a quoted "b".
+      "!\"[\",", "!a\"b\",", "[!\"]\"], x"};
   for (const char* text : refused) {
     try {
       presets::loadPresetText(text, "preset.yaml", model);
@@ -136,6 +138,7 @@ TEST(FuzzFindings, PresetCommaStartingAValue) {
   EXPECT_EQ(presets::blockCommaLine("notes: ['a], b', !!str 'c], d', &n \"e], f\",\n"
                                     "  {\"g\":'h], i'}, x: 'j], k', ? 'l]' : m]\n"),
             0);
+  EXPECT_EQ(presets::blockCommaLine("!<tag:x>y, z"), 0);  // a plain scalar after the tag
 }
 
 // fuzz_target_jsonl: a line nested 100000 deep overflowed the stack (nlohmann's dump of the

@@ -1,7 +1,9 @@
 // Finds what yaml-cpp 0.7 cannot parse in finite time (see yaml_text_check.hpp).
 #include "crisp/presets/yaml_text_check.hpp"
 
+#include <cctype>
 #include <cstddef>
+#include <cstring>
 
 namespace crisp::presets {
 
@@ -12,6 +14,28 @@ bool endsToken(const std::string& text, std::size_t i) {
   return i >= text.size() || isSpace(text[i]) || text[i] == '\n';
 }
 bool isFlowIndicator(char c) { return c == ',' || c == '[' || c == ']' || c == '{' || c == '}'; }
+bool isTagChar(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) != 0 ||
+         (c != '\0' && std::strchr("-#;/?:@&=+$_.~*'()!%", c) != nullptr);
+}
+
+// Past the name of the tag, anchor or alias at i, where the node it belongs to starts. A
+// tag's name holds URI characters only, and yaml-cpp ends it at any other ("!a\"b\"," is the
+// tag !a before the quoted "b"); verbatim tags are !<...>. An anchor's or an alias's name
+// ends at a blank or a flow indicator (YAML 1.2: no , [ ] { } in one). So "!x," and "&a,"
+// end in a ',' that starts a value (fuzz_preset: "!x," hung yaml-cpp).
+std::size_t endOfProperty(const std::string& text, std::size_t i) {
+  if (text[i] == '!' && i + 1 < text.size() && text[i + 1] == '<') {
+    while (i < text.size() && text[i] != '>' && text[i] != '\n') ++i;
+    return i < text.size() && text[i] == '>' ? i + 1 : i;
+  }
+  if (text[i] == '!') {
+    for (++i; i < text.size() && isTagChar(text[i]);) ++i;
+    return i;
+  }
+  for (++i; !endsToken(text, i) && !isFlowIndicator(text[i]);) ++i;
+  return i;
+}
 
 }  // namespace
 
@@ -87,11 +111,7 @@ int blockCommaLine(const std::string& text) {
                   (c == ':' && json_value))) {
         flow_start = true;  // a key's value, or a complex key: a node follows
       } else if (flow_start && (c == '!' || c == '&')) {
-        // A tag or an anchor: the node follows it.
-        if (c == '!' && i + 1 < text.size() && text[i + 1] == '<') {
-          while (i < text.size() && text[i] != '>' && text[i] != '\n') ++i;
-        }
-        while (!endsToken(text, i) && !isFlowIndicator(text[i])) ++i;
+        i = endOfProperty(text, i);  // a tag or an anchor: the node follows it
         continue;
       } else {
         flow_start = false;  // a plain scalar or an alias
@@ -115,13 +135,7 @@ int blockCommaLine(const std::string& text) {
     } else if (text.compare(i, 3, "---") == 0 && endsToken(text, i + 3)) {
       i += 3;
     } else if (c == '!' || c == '&' || c == '*') {
-      // Tag, anchor or alias: a node may follow. Its name ends at a blank or at a flow
-      // indicator (YAML 1.2: no , [ ] { } in one), so "&a," and "!x," end in a ',' that
-      // starts a value (fuzz_preset: "!x," hung yaml-cpp). Verbatim tags: !<...>.
-      if (c == '!' && i + 1 < text.size() && text[i + 1] == '<') {
-        while (i < text.size() && text[i] != '>' && text[i] != '\n') ++i;
-      }
-      while (!endsToken(text, i) && !isFlowIndicator(text[i])) ++i;
+      i = endOfProperty(text, i);  // tag, anchor or alias: a node may follow
     } else if (c == '|' || c == '>') {
       block_indent = line_indent;
       while (i < text.size() && text[i] != '\n') ++i;
