@@ -2,19 +2,12 @@
 // What every subcommand shares: how it reports bad usage and its exit status.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "usage_error.hpp"
 
 namespace crisp::cli {
-
-// Bad usage (exit code 2), as opposed to a failure while working (exit code 1).
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-inline constexpr int kExitFailure = 1;
-inline constexpr int kExitUsage = 2;
 
 // Each subcommand registers itself on the app; its callback stores the exit code.
 void addRobotsCommand(CLI::App& app, int& exit_code);

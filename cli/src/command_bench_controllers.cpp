@@ -16,6 +16,7 @@
 #include "crisp/algorithms/algorithms.hpp"
 #include "crisp/control/controller.hpp"
 #include "robot_catalog.hpp"
+#include "robot_options.hpp"
 
 namespace crisp::cli {
 namespace {
@@ -336,7 +337,7 @@ void addBenchControllersCommand(CLI::App& bench, int& exit_code) {
       "Time of one controller update (p50, p99, p99.9, max) per configuration; tracking of "
       "random targets and of a policy's figure-eight per preset in the MuJoCo loop");
   auto options = std::make_shared<BenchControllersOptions>();
-  options->robot.addOptions(*command);
+  addRobotOptions(*command, options->robot);
   command->add_option("--ticks", options->ticks, "Timed ticks per configuration (default 100000)")
       ->check(CLI::Range(1000, 100000000));
   command->add_flag("--json", options->json, "Machine-readable output");

@@ -13,6 +13,7 @@
 #include "crisp/algorithms/algorithms.hpp"
 #include "crisp/sim/mujoco_reference.hpp"
 #include "robot_catalog.hpp"
+#include "robot_options.hpp"
 
 namespace crisp::cli {
 namespace {
@@ -51,7 +52,7 @@ void addBenchDynamicsCommand(CLI::App& bench, int& exit_code) {
     bool json = false;
   };
   auto options = std::make_shared<Options>();
-  options->robot.addOptions(*command);
+  addRobotOptions(*command, options->robot);
   command
       ->add_option("--rounds", options->rounds,
                    "Timed batches of 256 states per kernel (default 400)")

@@ -5,6 +5,7 @@
 #include "command.hpp"
 #include "crisp/algorithms/algorithms.hpp"
 #include "robot_catalog.hpp"
+#include "robot_options.hpp"
 
 namespace crisp::cli {
 namespace {
@@ -31,7 +32,7 @@ void addDynamicsCommand(CLI::App& app, int& exit_code) {
     bool json = false;
   };
   auto options = std::make_shared<Options>();
-  options->robot.addOptions(*command);
+  addRobotOptions(*command, options->robot);
   command->add_option("--q", options->q, "Joint positions v1,...,vn (rad, m)")->required();
   command->add_option("--qd", options->qd, "Joint velocities (default 0)");
   command->add_option("--qdd", options->qdd, "Joint accelerations (default 0)");

@@ -16,6 +16,7 @@
 #include "crisp/presets/presets.hpp"
 #include "crisp/sim/mujoco_plant.hpp"
 #include "robot_catalog.hpp"
+#include "robot_options.hpp"
 #include "robot_plant.hpp"
 
 namespace crisp::cli {
@@ -167,7 +168,7 @@ void addExciteCommand(CLI::App& app, int& exit_code) {
   auto* command = app.add_subcommand(
       "excite", "Drive the simulated robot along an exciting trajectory and log it");
   auto options = std::make_shared<ExciteOptions>();
-  options->robot.addOptions(*command);
+  addRobotOptions(*command, options->robot);
   command->add_option("--duration", options->duration, "Seconds to run (default 60)")
       ->check(CLI::PositiveNumber);
   command->add_option("--log", options->log, "The log CSV to write")->required();

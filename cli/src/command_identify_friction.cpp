@@ -18,6 +18,7 @@
 #include "crisp/identify/residual_plot.hpp"
 #include "crisp/identify/residuals.hpp"
 #include "robot_catalog.hpp"
+#include "robot_options.hpp"
 
 namespace fs = std::filesystem;
 
@@ -118,7 +119,7 @@ void addIdentifyFrictionCommand(CLI::App& app, int& exit_code) {
   command->add_option("LOG", options->log, "Log CSV: t, q1..qn, qd1..qdn, tau1..taun, ...")
       ->required()
       ->check(CLI::ExistingFile);
-  options->robot.addOptions(*command);
+  addRobotOptions(*command, options->robot);
   command->add_option("--joints", options->joints, "Joints to identify, 1-based (default: all)");
   command->add_option("--model", options->model, "Friction model (default sigmoid)")
       ->check(CLI::IsMember({"sigmoid", "sigmoid+viscous"}));

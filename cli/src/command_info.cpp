@@ -4,6 +4,7 @@
 
 #include "command.hpp"
 #include "robot_catalog.hpp"
+#include "robot_options.hpp"
 
 namespace crisp::cli {
 
@@ -14,7 +15,7 @@ void addInfoCommand(CLI::App& app, int& exit_code) {
     bool json = false;
   };
   auto options = std::make_shared<Options>();
-  options->robot.addOptions(*command);
+  addRobotOptions(*command, options->robot);
   command->add_flag("--json", options->json, "Machine-readable output");
   command->callback([options, &exit_code] {
     const RobotDescription robot = options->robot.resolve();

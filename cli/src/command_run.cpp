@@ -35,6 +35,7 @@
 #include "live_parameters.hpp"
 #include "process_memory.hpp"
 #include "robot_catalog.hpp"
+#include "robot_options.hpp"
 #include "robot_plant.hpp"
 
 namespace crisp::cli {
@@ -676,7 +677,7 @@ void addRunCommand(CLI::App& app, int& exit_code) {
   auto* command = app.add_subcommand(
       "run", "Run the controller in its real-time loop on the MuJoCo plant (Ctrl-C stops)");
   auto options = std::make_shared<RunOptions>();
-  options->robot.addOptions(*command);
+  addRobotOptions(*command, options->robot);
   command->add_option("--backend", options->backend,
                       "Plant or robot: sim (default, MuJoCo) or can (MIT-protocol motors)");
   auto* preset = command->add_option(

@@ -9,6 +9,7 @@
 #include "crisp/sim/bullet_reference.hpp"
 #include "crisp/sim/mujoco_reference.hpp"
 #include "robot_catalog.hpp"
+#include "robot_options.hpp"
 
 namespace crisp::cli {
 namespace {
@@ -56,7 +57,7 @@ void addValidateDynamicsCommand(CLI::App& app, int& exit_code) {
     bool json = false;
   };
   auto options = std::make_shared<Options>();
-  options->robot.addOptions(*command);
+  addRobotOptions(*command, options->robot);
   command->add_option("--samples", options->samples, "Random states (default 100)")
       ->check(CLI::Range(1, 10000000));
   command->add_option("--seed", options->seed, "Random seed (default 1)");

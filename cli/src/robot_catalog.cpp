@@ -10,9 +10,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "command.hpp"
 #include "crisp/model/urdf_loader.hpp"
 #include "crisp/presets/yaml_text_check.hpp"
+#include "usage_error.hpp"
 
 namespace fs = std::filesystem;
 
@@ -195,17 +195,6 @@ Model RobotDescription::loadModel() const {
   }
   if (!flange_frame.empty()) model.requireFrame(flange_frame);
   return model;
-}
-
-void RobotSelection::addOptions(CLI::App& command) {
-  auto* robot_option = command.add_option("--robot", robot, "Robot name (see `crisp robots`)");
-  auto* urdf_option =
-      command.add_option("--urdf", urdf, "Your own robot: URDF file")->check(CLI::ExistingFile);
-  command.add_option("--ee", end_effector, "End-effector link (with --urdf)");
-  command.add_option("--base", base, "Base link (with --urdf; default: the URDF root)");
-  command.add_option("--mjcf", mjcf, "MuJoCo model of the robot (optional)")
-      ->check(CLI::ExistingFile);
-  robot_option->excludes(urdf_option);
 }
 
 RobotDescription RobotSelection::resolve() const {

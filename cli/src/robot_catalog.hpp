@@ -1,7 +1,6 @@
 #pragma once
 // Robot descriptions shipped in datasets/robots/NAME/NAME.yaml, and users' own
 // robots given as --urdf FILE --ee FRAME: one RobotDescription either way.
-#include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,7 +42,7 @@ std::vector<std::string> availableRobots();
 // Throws std::runtime_error naming the preset file, key and what was expected.
 RobotDescription loadRobotPreset(const std::string& name);
 
-// The options that choose a robot, shared by every subcommand.
+// The options that choose a robot, shared by every subcommand (addRobotOptions).
 struct RobotSelection {
   std::string robot;
   std::string urdf;
@@ -51,7 +50,6 @@ struct RobotSelection {
   std::string base;
   std::string mjcf;
 
-  void addOptions(CLI::App& command);
   RobotDescription resolve() const;
 };
 

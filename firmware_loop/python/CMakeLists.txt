@@ -6,16 +6,12 @@ set(CRISP_PYTHON_EXECUTABLE ${Python3_EXECUTABLE}
     CACHE INTERNAL "The interpreter of the crisp module")
 set(CRISP_PYTHON_PACKAGE ${CRISP_PYTHON_DIR}/crisp)
 
-# The robot catalog (datasets/robots/NAME/NAME.yaml) and its plant options are compiled in
-# from cli/src, as the crisp binary has them, without linking every subcommand.
+# The robot catalog (datasets/robots/NAME/NAME.yaml) and its plant options come from
+# crisp_robots (cli/), as the crisp binary has them, without linking every subcommand.
 # NO_EXTRAS: no link-time optimisation (its serial link costs more than it gives here).
-pybind11_add_module(crisp_python MODULE NO_EXTRAS native/bindings.cpp native/sim_robot.cpp
-                    ${CMAKE_SOURCE_DIR}/cli/src/robot_catalog.cpp
-                    ${CMAKE_SOURCE_DIR}/cli/src/robot_plant.cpp)
-target_include_directories(crisp_python PRIVATE ${CMAKE_SOURCE_DIR}/cli/src)
-target_compile_definitions(crisp_python PRIVATE CRISP_SOURCE_DATA_DIR="${CRISP_SOURCE_DATA_DIR}")
-target_link_libraries(crisp_python PRIVATE crisp::dds crisp::sim crisp::presets CLI11::CLI11
-                                           yaml-cpp nlohmann_json::nlohmann_json)
+pybind11_add_module(crisp_python MODULE NO_EXTRAS native/bindings.cpp native/sim_robot.cpp)
+target_link_libraries(crisp_python PRIVATE crisp_robots crisp::dds crisp::sim crisp::presets
+                                           nlohmann_json::nlohmann_json)
 set_target_properties(crisp_python PROPERTIES OUTPUT_NAME _crisp
                                               LIBRARY_OUTPUT_DIRECTORY ${CRISP_PYTHON_PACKAGE})
 

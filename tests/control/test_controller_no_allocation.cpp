@@ -66,11 +66,13 @@ TEST(ControllerNoAllocation, UpdateNeverTouchesTheHeap) {
       changed.task.stiffness *= 0.5;
       const long before = crisp::test::allAllocations();
       double sink = 0.0;
-      for (int k = 0; k < 12000; ++k) {
+      // 3 s of updates: every state meets every target of the prepared sets (their indices
+      // repeat every 256 updates), filters and clipping settle, parameters change midway.
+      for (int k = 0; k < 3000; ++k) {
         const ControllerOutput& out =
             controller.update(states[k % kSamples], targets[(k * 7) % kSamples], 1e-3);
         sink += out.tau[0];
-        if (k == 6000) controller.setParameters(changed);  // valid: must not allocate either
+        if (k == 1500) controller.setParameters(changed);  // valid: must not allocate either
       }
       // Invalid input takes the hold path: no heap there either.
       RobotState broken = states[1];

@@ -9,7 +9,6 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "command.hpp"  // cli::UsageError
 #include "crisp/control/controller.hpp"
 #include "crisp/dds/robot_bridge.hpp"
 #include "crisp/loop/control_loop.hpp"
@@ -18,6 +17,7 @@
 #include "crisp/sim/mujoco_plant.hpp"
 #include "robot_catalog.hpp"
 #include "robot_plant.hpp"
+#include "usage_error.hpp"
 
 namespace crisp::python {
 namespace {
