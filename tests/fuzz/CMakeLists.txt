@@ -19,9 +19,11 @@ if(CRISP_FUZZ)
   if(NOT CRISP_SANITIZE)
     message(FATAL_ERROR "CRISP_FUZZ=ON needs a sanitizer build, e.g. -DCRISP_SANITIZE=address,undefined")
   endif()
-  # Coverage feedback from the code under test (the executables get -fsanitize=fuzzer).
-  foreach(library crisp_core crisp_control crisp_presets crisp_loop crisp_can crisp_dds
-                  crisp_identify)
+  # Coverage feedback from the code under test (the executables get -fsanitize=fuzzer): the
+  # libraries the targets link, and no other (the whole test suite runs on this tree in CI,
+  # and the hooks cost time: identification's fits ran 4x slower with them than under TSan;
+  # log_csv compiles identify's log reader itself).
+  foreach(library crisp_core crisp_control crisp_presets crisp_loop crisp_can crisp_dds)
     if(TARGET ${library})
       target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link)
     endif()

@@ -111,7 +111,10 @@ TEST(FuzzFindings, PresetCommaStartingAValue) {
       // after 79,208 inputs: "[m'],", a timeout in YAML::LoadAll).
       "[m'],", "[a\"],", "{a'},", "[:'],", "[m'x], y']", "{\"a\":'b]'}, x", "[a 'b', c], d",
       // A tag's name ends at a character outside URIs: !a"b" is the tag !a and a quoted "b".
-      "!\"[\",", "!a\"b\",", "[!\"]\"], x"};
+      "!\"[\",", "!a\"b\",", "[!\"]\"], x",
+      // A '%' in a line's first column starts a directive line, which opens no [ ] (fuzz_preset
+      // after 173,491 inputs: "%     fp2: [5.1, ..." and a ',' lines later, a timeout).
+      "%x: [\n, b", "a: 1\n%b: [\n, c", "... ,", "--- ,"};
   for (const char* text : refused) {
     try {
       presets::loadPresetText(text, "preset.yaml", model);
@@ -139,6 +142,8 @@ TEST(FuzzFindings, PresetCommaStartingAValue) {
                                     "  {\"g\":'h], i'}, x: 'j], k', ? 'l]' : m]\n"),
             0);
   EXPECT_EQ(presets::blockCommaLine("!<tag:x>y, z"), 0);  // a plain scalar after the tag
+  EXPECT_EQ(presets::blockCommaLine("%YAML 1.2\n%TAG !e! tag:e.com,2000:\n---\na: [1, 2]\n"), 0);
+  EXPECT_EQ(presets::blockCommaLine("a: 1\nb: x --- , y\n"), 0);  // "---" inside a line is text
 }
 
 // fuzz_target_jsonl: a line nested 100000 deep overflowed the stack (nlohmann's dump of the

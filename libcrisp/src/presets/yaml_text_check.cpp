@@ -67,6 +67,24 @@ int blockCommaLine(const std::string& text) {
       newLine();
       continue;
     }
+    if (block_indent < 0 && (i == 0 || text[i - 1] == '\n')) {
+      // At a line's first column yaml-cpp takes '%' for a directive (the whole line) and
+      // "---" or "..." for a document marker, inside [ ] too (an error there, so no flow
+      // stays open): "%x [" opens no list (fuzz_preset: a ',' after such a line hung it).
+      if (c == '%') {
+        while (i < text.size() && text[i] != '\n') ++i;
+        depth = 0;
+        at_start = true;
+        continue;
+      }
+      if ((text.compare(i, 3, "---") == 0 || text.compare(i, 3, "...") == 0) &&
+          endsToken(text, i + 3)) {
+        i += 3;
+        depth = 0;
+        at_start = true;
+        continue;
+      }
+    }
     if (block_indent >= 0 || isSpace(c)) {  // block scalar text, or blanks
       ++i;
       continue;
@@ -132,8 +150,6 @@ int blockCommaLine(const std::string& text) {
       ++i;
     } else if ((c == '-' || c == '?' || c == ':') && endsToken(text, i + 1)) {
       ++i;  // sequence entry, complex key, value: a node follows
-    } else if (text.compare(i, 3, "---") == 0 && endsToken(text, i + 3)) {
-      i += 3;
     } else if (c == '!' || c == '&' || c == '*') {
       i = endOfProperty(text, i);  // tag, anchor or alias: a node may follow
     } else if (c == '|' || c == '>') {
