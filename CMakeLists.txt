@@ -36,6 +36,11 @@ if(CRISP_SANITIZE)
   # Any sanitizer report fails the test that triggered it.
   add_compile_options(-fsanitize=${CRISP_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${CRISP_SANITIZE})
+  # UBSan's object-size check repeats AddressSanitizer's bounds checks, less precisely, and
+  # keeps Eigen's accessors from inlining: identification's fits ran 2x slower with it.
+  if(CRISP_SANITIZE MATCHES "address" AND CRISP_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize=object-size)
+  endif()
   # python3 (not instrumented) loads an AddressSanitizer build's module with the runtime
   # preloaded: the tests that run it set this environment (ThreadSanitizer: see tests/).
   if(NOT CRISP_SANITIZE MATCHES "thread")
