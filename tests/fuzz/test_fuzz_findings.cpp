@@ -114,7 +114,9 @@ TEST(FuzzFindings, PresetCommaStartingAValue) {
       "!\"[\",", "!a\"b\",", "[!\"]\"], x",
       // A '%' in a line's first column starts a directive line, which opens no [ ] (fuzz_preset
       // after 173,491 inputs: "%     fp2: [5.1, ..." and a ',' lines later, a timeout).
-      "%x: [\n, b", "a: 1\n%b: [\n, c", "... ,", "--- ,"};
+      "%x: [\n, b", "a: 1\n%b: [\n, c", "... ,", "--- ,",
+      // but inside [ ] it continues a plain scalar (found by tests/fuzz/yaml_check_enumeration).
+      "[a\n%],", "[a\n---],"};
   for (const char* text : refused) {
     try {
       presets::loadPresetText(text, "preset.yaml", model);

@@ -68,12 +68,12 @@ int blockCommaLine(const std::string& text) {
       continue;
     }
     if (block_indent < 0 && (i == 0 || text[i - 1] == '\n')) {
-      // At a line's first column yaml-cpp takes '%' for a directive (the whole line) and
-      // "---" or "..." for a document marker, inside [ ] too (an error there, so no flow
-      // stays open): "%x [" opens no list (fuzz_preset: a ',' after such a line hung it).
-      if (c == '%') {
+      // At a line's first column yaml-cpp takes '%' for a directive (the whole line; inside
+      // [ ] it continues a plain scalar, "[a\n%]," is "a %", or is an error) and "---" or
+      // "..." for a document marker (inside [ ] an error, so no flow stays open): "%x: ["
+      // opens no list (fuzz_preset: a ',' after such a line hung yaml-cpp).
+      if (c == '%' && depth == 0) {
         while (i < text.size() && text[i] != '\n') ++i;
-        depth = 0;
         at_start = true;
         continue;
       }
