@@ -273,7 +273,7 @@ std::vector<FaultCase> faultCampaign(const RobotDescription& robot, const Model&
   }
 
   // The emulated CAN bus (faults from 0.5 s on; the preset faults a motor after 5 ticks in a
-  // row without a usable reply, the loop after 10 ticks of a silent backend).
+  // row without a usable reply, and the loop at the same tick).
   {
     FaultCase c = canCase("can_reply_loss_1pct", "1 % of the motors' replies lost", can_robot,
                           {"--can-emulate-drop", "0.01", "--can-emulate-after", "0.5"});
@@ -296,7 +296,7 @@ std::vector<FaultCase> faultCampaign(const RobotDescription& robot, const Model&
   {
     FaultCase c = canCase("can_reply_loss_100pct", "every reply lost", can_robot,
                           {"--can-emulate-drop", "1", "--can-emulate-after", "0.5"});
-    c.expected = safeState(15, "backend_timeout", "no usable reply for 5 ticks in a row");
+    c.expected = safeState(6, "backend_timeout", "no usable reply for 5 ticks in a row");
     c.expected.exit_code = 1;
     cases.push_back(c);
   }
@@ -304,7 +304,7 @@ std::vector<FaultCase> faultCampaign(const RobotDescription& robot, const Model&
     // Well past five deadlines: no reply arrives before the bus gives up.
     FaultCase c = canCase("can_reply_delayed", "every reply 200 ms late (deadline 20 ms)",
                           can_robot, {"--can-emulate-delay", "0.2", "--can-emulate-after", "0.5"});
-    c.expected = safeState(15, "backend_timeout", "no usable reply for 5 ticks in a row");
+    c.expected = safeState(6, "backend_timeout", "no usable reply for 5 ticks in a row");
     c.expected.exit_code = 1;
     cases.push_back(c);
   }

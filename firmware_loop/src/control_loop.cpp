@@ -362,7 +362,8 @@ void ControlLoop::tick(std::uint64_t index, std::int64_t latency_ns, std::int64_
   }
   takeTargets(now, flags);
 
-  // 3. Backend health: errors fault at once, silence after N ticks.
+  // 3. Backend health: errors fault at once, silence after N ticks (at once when the backend
+  // has already given up: a CAN bus past its motors' miss limit).
   if (!backend_ok) {
     ++backend_not_ok_run_;
     flags |= kLoopFlagBackendNotOk;
@@ -371,7 +372,8 @@ void ControlLoop::tick(std::uint64_t index, std::int64_t latency_ns, std::int64_
     if (read_status == BackendStatus::kError || read_status == BackendStatus::kDisconnected) {
       event.reason = FaultReason::kBackendError;
       enterFault(event);
-    } else if (backend_not_ok_run_ >= config_.safety.backend_timeout_ticks) {
+    } else if (read_status == BackendStatus::kSilent ||
+               backend_not_ok_run_ >= config_.safety.backend_timeout_ticks) {
       event.reason = FaultReason::kBackendTimeout;
       enterFault(event);
     }
@@ -439,6 +441,10 @@ void ControlLoop::tick(std::uint64_t index, std::int64_t latency_ns, std::int64_
     ++backend_not_ok_run_;
     if (write_status == BackendStatus::kError || write_status == BackendStatus::kDisconnected) {
       event.reason = FaultReason::kBackendError;
+      event.status = write_status;
+      enterFault(event);
+    } else if (write_status == BackendStatus::kSilent) {
+      event.reason = FaultReason::kBackendTimeout;
       event.status = write_status;
       enterFault(event);
     }

@@ -18,6 +18,8 @@ const char* statusName(BackendStatus status) {
       return "ok";
     case BackendStatus::kTimeout:
       return "timeout";
+    case BackendStatus::kSilent:
+      return "silent";
     case BackendStatus::kError:
       return "error";
     case BackendStatus::kDisconnected:

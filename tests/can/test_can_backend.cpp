@@ -257,7 +257,7 @@ TEST_F(ScriptedBus, LateRepliesAreCountedAndMissesFault) {
     if (tick < 3) {
       EXPECT_EQ(status, loop::BackendStatus::kOk) << tick;
     } else {
-      EXPECT_EQ(status, loop::BackendStatus::kTimeout);
+      EXPECT_EQ(status, loop::BackendStatus::kSilent);
     }
   }
   EXPECT_EQ(backend->fault(), CanFault::kMissedReplies);
@@ -284,7 +284,7 @@ TEST_F(ScriptedBus, LateRepliesAreCountedAndMissesFault) {
     EXPECT_EQ(decodeSpecial(frameData(frames[2 + j])), SpecialFrame::kExitMotorMode);
   }
   // The fault sticks: nothing more is sent.
-  EXPECT_EQ(backend->write(torque(1, 1)), loop::BackendStatus::kTimeout);
+  EXPECT_EQ(backend->write(torque(1, 1)), loop::BackendStatus::kSilent);
   EXPECT_TRUE(receiveAll(motor_end, 5).empty());
 }
 

@@ -238,7 +238,7 @@ void expectTripWithinTheMisses(const FaultCase& c) {
   backend->start({});
   const RunResult run = runLoop(*backend, law, c.faults_from_tick + 50);
   ASSERT_GT(run.fault_tick, 0) << c.name << ": no fault";
-  EXPECT_EQ(run.status, loop::BackendStatus::kTimeout) << c.name;
+  EXPECT_EQ(run.status, loop::BackendStatus::kSilent) << c.name;
   // The replies to tick k's commands are read at tick k + 1: N misses end at tick k + N.
   const int misses = config.options.max_consecutive_misses;
   EXPECT_GE(run.fault_tick, c.faults_from_tick + misses - 1) << c.name;
@@ -356,7 +356,7 @@ TEST(EmulatedBus, DelayBeyondTheMissesTrips) {
   backend->start({});
   const RunResult run = runLoop(*backend, law, 200);
   ASSERT_GT(run.fault_tick, 0);
-  EXPECT_EQ(run.status, loop::BackendStatus::kTimeout);
+  EXPECT_EQ(run.status, loop::BackendStatus::kSilent);
   // Before any held-back reply could arrive (50 ms of at least 2 ms ticks); a slow machine
   // may let a few replies of the ticks just before 51 arrive late and count as fresh.
   EXPECT_LE(run.fault_tick, 51 + config.options.max_consecutive_misses + 5);

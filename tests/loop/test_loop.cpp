@@ -285,6 +285,26 @@ TEST(ControlLoop, ABackendThatStopsAnsweringTripsAFaultAfterNTicks) {
   EXPECT_EQ(s.backend_not_ok_ticks, 40u);
 }
 
+// A backend that has given up on its own (a CAN bus past its motors' miss limit, the motors
+// already off) is not waited for.
+TEST(ControlLoop, ABackendThatHasGivenUpTripsAFaultAtOnce) {
+  Fixture f;
+  f.config.max_ticks = 60;
+  f.config.safety.backend_timeout_ticks = 5;
+  f.backend.status = BackendStatus::kSilent;
+  f.backend.status_from = 20;
+  f.backend.status_until = 1000;
+  ControlLoop loop(f.model, f.backend, f.law, f.config);
+  const std::vector<TickRecord> records = f.run(loop);
+  const LoopStatistics& s = loop.statistics();
+  ASSERT_TRUE(s.faulted());
+  EXPECT_EQ(s.faults[0].reason, FaultReason::kBackendTimeout);
+  EXPECT_EQ(s.faults[0].tick, 20u);
+  EXPECT_EQ(s.faults[0].status, BackendStatus::kSilent);
+  EXPECT_FALSE(records[19].flags & kLoopFlagFault);
+  EXPECT_TRUE(records[20].flags & kLoopFlagFault);
+}
+
 TEST(ControlLoop, ABriefBackendHiccupIsNotAFault) {
   Fixture f;
   f.config.max_ticks = 60;

@@ -322,8 +322,8 @@ loop::BackendStatus CanBackend::faultStatus() const noexcept {
   switch (fault()) {
     case CanFault::kNone:
       return loop::BackendStatus::kOk;
-    case CanFault::kMissedReplies:
-      return loop::BackendStatus::kTimeout;
+    case CanFault::kMissedReplies:  // final: the motors are already off
+      return loop::BackendStatus::kSilent;
     case CanFault::kBusFailed:
       return loop::BackendStatus::kDisconnected;
     default:

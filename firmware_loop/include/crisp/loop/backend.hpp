@@ -12,6 +12,7 @@ namespace crisp::loop {
 enum class BackendStatus : std::uint8_t {
   kOk,
   kTimeout,        // no answer in time (a silent bus, a stalled simulator)
+  kSilent,         // no answer, and the backend has stopped waiting (its own miss limit)
   kError,          // the device reported an error
   kDisconnected,
 };
