@@ -107,9 +107,9 @@ RobotDescription loadRobotPreset(const std::string& name) {
   if (!stream) throw std::runtime_error(file + ": cannot read the robot preset");
   std::ostringstream text;
   text << stream.rdbuf();
-  if (const int line = presets::blockCommaLine(text.str()); line > 0)
-    throw std::runtime_error(file + ":" + std::to_string(line) + ": " +
-                             presets::kBlockCommaMessage);
+  if (const presets::YamlTextProblem problem = presets::findYamlTextProblem(text.str());
+      problem.line > 0)
+    throw std::runtime_error(file + ":" + std::to_string(problem.line) + ": " + problem.message);
   YAML::Node root;
   try {
     root = YAML::Load(text.str());

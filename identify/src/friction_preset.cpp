@@ -48,8 +48,8 @@ void collect(const YAML::Node& node, const std::string& path, std::vector<Candid
 }
 
 YAML::Node loadYaml(const std::string& text, const std::string& source) {
-  if (const int line = presets::blockCommaLine(text); line > 0)
-    throw FrictionPresetError(fmt::format("{}:{}: {}", source, line, presets::kBlockCommaMessage));
+  if (const presets::YamlTextProblem problem = presets::findYamlTextProblem(text); problem.line > 0)
+    throw FrictionPresetError(fmt::format("{}:{}: {}", source, problem.line, problem.message));
   try {
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {

@@ -116,7 +116,9 @@ TEST(FuzzFindings, PresetCommaStartingAValue) {
       // after 173,491 inputs: "%     fp2: [5.1, ..." and a ',' lines later, a timeout).
       "%x: [\n, b", "a: 1\n%b: [\n, c", "... ,", "--- ,",
       // but inside [ ] it continues a plain scalar (found by tests/fuzz/yaml_check_enumeration).
-      "[a\n%],", "[a\n---],"};
+      "[a\n%],", "[a\n---],",
+      // yaml-cpp drops a UTF-8 byte order mark.
+      "\xEF\xBB\xBF,", "\xEF\xBB\xBF# c\n,"};
   for (const char* text : refused) {
     try {
       presets::loadPresetText(text, "preset.yaml", model);
@@ -146,6 +148,26 @@ TEST(FuzzFindings, PresetCommaStartingAValue) {
   EXPECT_EQ(presets::blockCommaLine("!<tag:x>y, z"), 0);  // a plain scalar after the tag
   EXPECT_EQ(presets::blockCommaLine("%YAML 1.2\n%TAG !e! tag:e.com,2000:\n---\na: [1, 2]\n"), 0);
   EXPECT_EQ(presets::blockCommaLine("a: 1\nb: x --- , y\n"), 0);  // "---" inside a line is text
+}
+
+// fuzz_preset after 285,093 inputs: "\0\0\0,\0..." (10 bytes) is "," in UTF-32 for yaml-cpp,
+// which guesses the encoding from NUL bytes; a timeout in LoadAll. NUL bytes are refused.
+TEST(FuzzFindings, PresetNulBytes) {
+  const Model& model = fuzz::fr3Model();
+  for (const std::string& text :
+       {std::string("\0\0\0,\0\0\0\0\0\x01", 10), std::string("\0,\0\n", 4),
+        std::string("task:\n  k_pos_x: 600\0\n", 22)}) {
+    try {
+      presets::loadPresetText(text, "preset.yaml", model);
+      ADD_FAILURE() << "no error for a text of " << text.size() << " bytes";
+    } catch (const presets::PresetError& error) {
+      const std::string message = error.what();
+      const std::string line = text.size() == 22 ? "preset.yaml:2: " : "preset.yaml:1: ";
+      EXPECT_EQ(message.rfind(line + "a NUL byte; a YAML file here is UTF-8 text", 0), 0u)
+          << message;
+    }
+  }
+  EXPECT_EQ(presets::nulByteLine("a: 1\nb: 2\n"), 0);
 }
 
 // fuzz_target_jsonl: a line nested 100000 deep overflowed the stack (nlohmann's dump of the

@@ -269,8 +269,9 @@ void CanConfig::validate() const {
 namespace {
 
 YAML::Node loadYaml(const std::string& yaml_text, const std::string& source) {
-  if (const int line = presets::blockCommaLine(yaml_text); line > 0)
-    throw CanError(source + ":" + std::to_string(line) + ": " + presets::kBlockCommaMessage);
+  if (const presets::YamlTextProblem problem = presets::findYamlTextProblem(yaml_text);
+      problem.line > 0)
+    throw CanError(source + ":" + std::to_string(problem.line) + ": " + problem.message);
   try {
     return YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {

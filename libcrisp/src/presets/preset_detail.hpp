@@ -25,7 +25,7 @@ struct Entry {
 
 // Throws PresetError for text yaml-cpp 0.7 would loop on forever (a ',' starting a value
 // outside [ ] and { }); parseYaml and setParameter call it first.
-void rejectBlockComma(const std::string& text, const std::string& source);
+void rejectYamlTextProblem(const std::string& text, const std::string& source);
 // Parses one YAML document; syntax errors become PresetErrors with the line.
 YAML::Node parseYaml(const std::string& text, const std::string& source);
 // How many map entries a walk over one YAML document may visit. yaml-cpp keeps an alias as

@@ -167,7 +167,7 @@ SetResult setParameter(LoadedPreset& preset, const std::string& key, const std::
   prepareTerms(state);
   YAML::Node value;
   try {
-    detail::rejectBlockComma(yaml_value, "");
+    detail::rejectYamlTextProblem(yaml_value, "");
   } catch (const PresetError& e) {
     throw PresetError(key + ": the value '" + yaml_value + "' is not YAML: " + e.what());
   }

@@ -12,12 +12,13 @@ void fail(const std::string& source, int line, const std::string& message) {
   throw PresetError(where.empty() ? message : where + ": " + message);
 }
 
-void rejectBlockComma(const std::string& text, const std::string& source) {
-  if (const int line = blockCommaLine(text); line > 0) fail(source, line, kBlockCommaMessage);
+void rejectYamlTextProblem(const std::string& text, const std::string& source) {
+  if (const YamlTextProblem problem = findYamlTextProblem(text); problem.line > 0)
+    fail(source, problem.line, problem.message);
 }
 
 YAML::Node parseYaml(const std::string& text, const std::string& source) {
-  rejectBlockComma(text, source);
+  rejectYamlTextProblem(text, source);
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(text);

@@ -1,6 +1,7 @@
 // Finds what yaml-cpp 0.7 cannot parse in finite time (see yaml_text_check.hpp).
 #include "crisp/presets/yaml_text_check.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cstddef>
 #include <cstring>
@@ -49,7 +50,9 @@ int blockCommaLine(const std::string& text) {
   int line = 1;
   int line_indent = 0;    // indentation of the current line
   int block_indent = -1;  // >= 0: inside a block scalar of lines indented more than this
-  std::size_t i = 0;
+  // yaml-cpp drops a UTF-8 byte order mark: "\xEF\xBB\xBF," is a ',' at the first column.
+  const std::size_t text_start = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  std::size_t i = text_start;
   const auto newLine = [&] {
     ++line;
     ++i;
@@ -67,7 +70,7 @@ int blockCommaLine(const std::string& text) {
       newLine();
       continue;
     }
-    if (block_indent < 0 && (i == 0 || text[i - 1] == '\n')) {
+    if (block_indent < 0 && (i == text_start || text[i - 1] == '\n')) {
       // At a line's first column yaml-cpp takes '%' for a directive (the whole line; inside
       // [ ] it continues a plain scalar, "[a\n%]," is "a %", or is an error) and "---" or
       // "..." for a document marker (inside [ ] an error, so no flow stays open): "%x: ["
@@ -89,7 +92,7 @@ int blockCommaLine(const std::string& text) {
       ++i;
       continue;
     }
-    if (c == '#' && (i == 0 || isSpace(text[i - 1]) || text[i - 1] == '\n')) {
+    if (c == '#' && (i == text_start || isSpace(text[i - 1]) || text[i - 1] == '\n')) {
       while (i < text.size() && text[i] != '\n') ++i;
       continue;
     }
@@ -161,6 +164,19 @@ int blockCommaLine(const std::string& text) {
     }
   }
   return 0;
+}
+
+int nulByteLine(const std::string& text) {
+  const std::size_t nul = text.find('\0');
+  if (nul == std::string::npos) return 0;
+  return 1 +
+         static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(nul), '\n'));
+}
+
+YamlTextProblem findYamlTextProblem(const std::string& text) {
+  if (const int line = nulByteLine(text); line > 0) return {line, kNulByteMessage};
+  if (const int line = blockCommaLine(text); line > 0) return {line, kBlockCommaMessage};
+  return {};
 }
 
 }  // namespace crisp::presets

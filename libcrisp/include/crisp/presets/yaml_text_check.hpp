@@ -19,4 +19,18 @@ int blockCommaLine(const std::string& yaml_text);
 inline constexpr const char* kBlockCommaMessage =
     "a ',' cannot start a value outside [ ] or { }; quote it (\",\") or remove it";
 
+// The 1-based line of the first NUL byte; 0 when none. yaml-cpp takes text with NUL bytes in
+// its first characters for UTF-16 or UTF-32 ("\0\0\0," is a ',' in UTF-32), which the check
+// above, reading UTF-8, cannot follow; and YAML allows no NUL character in any encoding.
+int nulByteLine(const std::string& yaml_text);
+inline constexpr const char* kNulByteMessage =
+    "a NUL byte; a YAML file here is UTF-8 text (save UTF-16 or UTF-32 files as UTF-8)";
+
+// What every YAML reader refuses before yaml-cpp sees the text: line 0 when nothing.
+struct YamlTextProblem {
+  int line = 0;
+  const char* message = "";
+};
+YamlTextProblem findYamlTextProblem(const std::string& yaml_text);
+
 }  // namespace crisp::presets
