@@ -45,9 +45,10 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // The signal handler only sets this flag; the main thread stops the loop.
-std::atomic<bool> g_stop_requested{false};
+// SIGINT and SIGTERM received: the first starts a damped stop, the second stops at once.
+std::atomic<int> g_stop_signals{0};
 static_assert(std::atomic<bool>::is_always_lock_free);
-extern "C" void onStopSignal(int) { g_stop_requested.store(true); }
+extern "C" void onStopSignal(int) { g_stop_signals.fetch_add(1); }
 
 struct RunOptions {
   RobotSelection robot;
@@ -67,6 +68,7 @@ struct RunOptions {
   double rate = 1000.0;
   std::string watchdog;
   double stop_after_fault = 1.0;
+  double stop_damping = 0.5;
   double limit_margin = 0.05;
   double payload = 0.0;
   std::string scene = "none";
@@ -215,7 +217,7 @@ void installStopHandlers() {
   struct sigaction action {};
   action.sa_handler = onStopSignal;
   sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESETHAND;  // a second Ctrl-C ends the process the usual way
+  action.sa_flags = 0;  // counted: the first starts a damped stop, the second stops at once
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
 }
@@ -223,6 +225,7 @@ void installStopHandlers() {
 std::string flagsText(std::uint32_t flags) {
   std::string text;
   if (flags & loop::kLoopFlagFault) text += " [SAFE STATE]";
+  if (flags & loop::kLoopFlagStopping) text += " [stopping]";
   if (flags & loop::kLoopFlagWatchdogPose) text += " [hold pose]";
   if (flags & loop::kLoopFlagWatchdogJoint) text += " [hold joints]";
   if (flags & control::kFlagTorqueClamped) text += " [torque limit]";
@@ -441,6 +444,8 @@ void validateOptions(const RunOptions& o) {
     throw UsageError("--cpu " + std::to_string(o.cpu) + ": this machine has CPUs 0.." +
                      std::to_string(cpus - 1));
   if (!(o.stop_after_fault >= 0.0)) throw UsageError("--stop-after-fault must be >= 0 s");
+  if (!(o.stop_damping >= 0.0 && o.stop_damping <= 10.0))
+    throw UsageError("--stop-damping must be within 0..10 s");
   if (!(o.limit_margin >= 0.0)) throw UsageError("--limit-margin must be >= 0 rad");
   if (!(o.payload >= 0.0)) throw UsageError("--payload must be >= 0 kg");
   if (!(o.memory_interval > 0.0)) throw UsageError("--memory-interval must be > 0 s");
@@ -541,6 +546,7 @@ int runCommand(const RunOptions& options) {
   config.realtime.priority = options.priority;
   config.realtime.cpu = options.cpu;
   config.stop_after_fault_s = options.stop_after_fault;
+  config.stop_damping_s = options.stop_damping;
   config.log_capacity = options.log.empty() ? 0 : (1u << 14);
   config.wait_for_log_space = options.fast;
   config.schedule = schedule ? &*schedule : nullptr;
@@ -572,7 +578,7 @@ int runCommand(const RunOptions& options) {
   // Last before the loop: a CAN backend enables its motors here, so nothing may fail between
   // this and the first tick.
   plant.start(initial);
-  g_stop_requested.store(false);
+  g_stop_signals.store(0);
   installStopHandlers();
   {
     loop::SignalsBlocked blocked;  // the threads started here leave signals to this one
@@ -599,8 +605,12 @@ int runCommand(const RunOptions& options) {
     }
   };
   while (loop.running()) {
-    if (g_stop_requested.load()) {
+    const int stop_signals = g_stop_signals.load();
+    if (stop_signals >= 1 && !by_signal) {
       by_signal = true;
+      loop.requestDampedStop();
+    }
+    if (stop_signals >= 2) {
       loop.requestStop();
       break;
     }
@@ -716,6 +726,9 @@ void addRunCommand(CLI::App& app, int& exit_code) {
                       "stiffness=S (default pose, joint, stiffness 0.5, wrench 0.2; 0: off)");
   command->add_option("--stop-after-fault", options->stop_after_fault,
                       "Seconds in the safe state after a fault before stopping (default 1)");
+  command->add_option("--stop-damping", options->stop_damping,
+                      "On SIGINT/SIGTERM: seconds of the safe state's damping before stopping "
+                      "(default 0.5; 0: stop at once; a second signal stops at once)");
   command->add_option("--limit-margin", options->limit_margin,
                       "Joint position beyond a limit that faults (rad, default 0.05)");
   command->add_option("--payload", options->payload,

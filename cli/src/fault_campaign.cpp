@@ -365,6 +365,11 @@ std::vector<FaultCase> faultCampaign(const RobotDescription& robot, const Model&
     c.expected.response = FaultResponse::kStop;
     c.expected.text = "signal";
     c.expected.exit_code = 0;
+    // The default --stop-damping 0.5 s: the safe state's damping in every row from the
+    // signal on, and the arm, moving at the signal, nearly at rest when the loop ends.
+    c.expected.counters = {{"stopping_ticks", 450, 550},
+                           {"speed_at_signal_rad_s", 0.02},
+                           {"speed_at_stop_rad_s", 0, 0.005}};
     cases.push_back(c);
   }
   return cases;

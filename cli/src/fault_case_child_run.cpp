@@ -101,6 +101,11 @@ FaultObservation runChildCase(const FaultCase& fault_case, const CampaignContext
   if (summary.contains("can")) addCanCounters(summary["can"], o);
   o.counters["max_torque_step_nm"] = summary["max_torque_step_nm"].get<double>();
   o.counters["overruns"] = summary["loop"]["overruns"].get<double>();
+  if (fault_case.kind == FaultCaseKind::kSigterm && audit.readable) {
+    o.counters["stopping_ticks"] = static_cast<double>(audit.stopping_rows);
+    o.counters["speed_at_signal_rad_s"] = audit.stopping_start_speed;
+    o.counters["speed_at_stop_rad_s"] = audit.last_row_speed;
+  }
   if (fault_case.log_path_override.empty()) std::filesystem::remove(log_path);
   return o;
 }

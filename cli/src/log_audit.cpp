@@ -1,6 +1,8 @@
 #include "log_audit.hpp"
 
+#include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <string_view>
 #include <vector>
@@ -27,6 +29,22 @@ bool parseNumber(std::string_view text, T& value) {
   return error == std::errc() && end == text.data() + text.size();
 }
 
+bool isVelocityColumn(std::string_view name) {
+  return name.size() > 2 && name.substr(0, 2) == "qd" &&
+         name.find_first_not_of("0123456789", 2) == std::string_view::npos;
+}
+
+// The largest |qd_i| of a row; -1 when a velocity field is not a number.
+double largestSpeed(std::string_view line, const std::vector<int>& velocity_columns) {
+  double largest = 0.0;
+  for (const int column : velocity_columns) {
+    double qd = 0.0;
+    if (!parseNumber(field(line, column), qd)) return -1.0;
+    largest = std::max(largest, std::abs(qd));
+  }
+  return largest;
+}
+
 }  // namespace
 
 LogAudit auditLog(const std::string& path) {
@@ -35,10 +53,12 @@ LogAudit auditLog(const std::string& path) {
   std::string line;
   if (!in || !std::getline(in, line)) return audit;
   int flags_column = -1, tick_column = -1, column = 0;
+  std::vector<int> velocity_columns;
   for (std::string_view header = line;; ++column) {
     const std::string_view name = header.substr(0, header.find(','));
     if (name == "flags") flags_column = column;
     if (name == "tick") tick_column = column;
+    if (isVelocityColumn(name)) velocity_columns.push_back(column);
     const std::size_t comma = header.find(',');
     if (comma == std::string_view::npos) break;
     header.remove_prefix(comma + 1);
@@ -58,6 +78,9 @@ LogAudit auditLog(const std::string& path) {
     if ((flags & kHoldFlags) && audit.first_hold_tick < 0) audit.first_hold_tick = at;
     if (flags & control::kFlagTorqueClamped) ++audit.torque_clamped_rows;
     if (flags & control::kFlagErrorClipped) ++audit.error_clipped_rows;
+    audit.last_row_speed = largestSpeed(line, velocity_columns);
+    if ((flags & loop::kLoopFlagStopping) && audit.stopping_rows++ == 0)
+      audit.stopping_start_speed = audit.last_row_speed;
     ++audit.rows;
   }
   return audit;

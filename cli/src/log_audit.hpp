@@ -15,6 +15,11 @@ struct LogAudit {
   std::int64_t first_hold_tick = -1;      // first row with a watchdog hold flag
   std::uint64_t torque_clamped_rows = 0;  // rows with control::kFlagTorqueClamped
   std::uint64_t error_clipped_rows = 0;   // rows with control::kFlagErrorClipped
+  std::uint64_t stopping_rows = 0;        // rows with loop::kLoopFlagStopping (a damped stop)
+  // The largest |qd| of a joint (rad/s) in the first stopping row and in the last row; -1
+  // when there is none.
+  double stopping_start_speed = -1.0;
+  double last_row_speed = -1.0;
 };
 
 // Throws nothing: an unreadable file gives readable = false.

@@ -167,6 +167,9 @@ RealtimeReport ControlLoop::start() {
 }
 
 void ControlLoop::requestStop() noexcept { stop_.store(true, std::memory_order_release); }
+void ControlLoop::requestDampedStop() noexcept {
+  damped_stop_.store(true, std::memory_order_release);
+}
 
 void ControlLoop::requestFault(FaultReason reason) noexcept {
   FaultReason none = FaultReason::kNone;
@@ -299,6 +302,12 @@ void ControlLoop::run() noexcept {
     if (stop_.load(std::memory_order_acquire)) break;
     if (config_.max_ticks != 0 && index >= config_.max_ticks) break;
     if (faulted_ && config_.stop_after_fault_s >= 0.0 && index >= fault_stop_tick_) break;
+    if (!stopping_ && damped_stop_.load(std::memory_order_acquire)) {
+      stopping_ = true;
+      stopping_end_tick_ = index + static_cast<std::uint64_t>(std::llround(
+                                       std::fmax(0.0, config_.stop_damping_s) * config_.rate_hz));
+    }
+    if (stopping_ && index >= stopping_end_tick_) break;
     std::int64_t wake = 0, latency = 0;
     if (!free_running_) {
       const timespec ts = toTimespec(deadline);
@@ -393,7 +402,7 @@ void ControlLoop::tick(std::uint64_t index, std::int64_t latency_ns, std::int64_
     enterFault(event);
   }
   const control::ControllerOutput* output = nullptr;
-  if (!faulted_) {
+  if (!faulted_ && !stopping_) {
     robot_state_.q = backend_state_.q;
     robot_state_.qd = backend_state_.qd;
     robot_state_.tau_measured = backend_state_.tau_measured;
@@ -417,9 +426,10 @@ void ControlLoop::tick(std::uint64_t index, std::int64_t latency_ns, std::int64_
     enterFault(event);
   }
 
-  // 5. Safety: the safe state's torque, reached at the torque-rate limit.
-  if (faulted_) {
-    flags |= kLoopFlagFault;
+  // 5. Safety: the safe state's torque, reached at the torque-rate limit (also in a damped
+  // stop).
+  if (faulted_ || stopping_) {
+    flags |= faulted_ ? kLoopFlagFault : kLoopFlagStopping;
     safeTorque(model_, config_.safety, backend_state_.qd, safe_tau_);
     if (max_delta_tau_ > 0.0) {
       for (int i = 0; i < n; ++i) {

@@ -305,6 +305,41 @@ TEST(ControlLoop, ABackendThatHasGivenUpTripsAFaultAtOnce) {
   EXPECT_TRUE(records[20].flags & kLoopFlagFault);
 }
 
+// SIGINT/SIGTERM in `crisp run`: the safe state's damping for stop_damping_s, reached at the
+// torque-rate limit, then the end; no fault, the controller no longer runs.
+TEST(ControlLoop, ADampedStopDampsForItsTimeThenEnds) {
+  Fixture f;
+  f.config.max_ticks = 1000;
+  f.config.stop_damping_s = 0.05;  // 50 ticks
+  f.backend.state_.qd = VectorX::Constant(7, 0.2);
+  f.law.bias = VectorX::Constant(7, 3.0);
+  ControlLoop* running = nullptr;
+  f.backend.on_read = [&running](long tick, BackendState&) {
+    if (tick == 100) running->requestDampedStop();
+  };
+  ControlLoop loop(f.model, f.backend, f.law, f.config);
+  running = &loop;
+  const std::vector<TickRecord> records = f.run(loop);
+  const LoopStatistics& s = loop.statistics();
+  EXPECT_FALSE(s.faulted());
+  ASSERT_EQ(records.size(), 151u);  // the request is seen at tick 101: 50 ticks from there
+  EXPECT_EQ(s.ticks, 151u);
+  EXPECT_EQ(f.law.updates(), 101);
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    EXPECT_EQ((records[k].flags & kLoopFlagStopping) != 0, k >= 101) << k;
+    EXPECT_FALSE(records[k].flags & kLoopFlagFault) << k;
+  }
+  // From the law's last torque (3 Nm less the spring's pull on the drifting arm) to
+  // -D qd = -2 Nm at 0.5 Nm per tick: there within 11 ticks, and held.
+  const double last_law_torque = f.backend.written(100)[0];
+  EXPECT_NEAR(last_law_torque, 3.0 - 10.0 * 0.2 * 0.1, 1e-9);
+  for (long k = 101; k < 151; ++k) {
+    const double expected = std::fmax(-2.0, last_law_torque - 0.5 * static_cast<double>(k - 100));
+    EXPECT_NEAR(f.backend.written(k)[0], expected, 1e-12) << k;
+  }
+  EXPECT_EQ(f.backend.stops(), 1);  // once, after the damping
+}
+
 TEST(ControlLoop, ABriefBackendHiccupIsNotAFault) {
   Fixture f;
   f.config.max_ticks = 60;

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -148,6 +149,17 @@ TEST(RunCli, SigintStopsCleanlyWithACompleteLogThatParsesBack) {
     EXPECT_NEAR(csv.rows[k][0], static_cast<double>(k) * 1e-3, 1e-12);
     for (double v : csv.rows[k]) ASSERT_TRUE(std::isfinite(v)) << "row " << k;
   }
+  // The default --stop-damping 0.5 s: the last 500 rows in the safe state's damping.
+  const std::size_t flags_column =
+      std::find(csv.header.begin(), csv.header.end(), "flags") - csv.header.begin();
+  ASSERT_LT(flags_column, csv.header.size());
+  std::size_t stopping_rows = 0;
+  for (std::size_t k = 0; k < csv.rows.size(); ++k) {
+    const bool stopping = static_cast<std::uint32_t>(csv.rows[k][flags_column]) & (1u << 24);
+    if (stopping) ++stopping_rows;
+    EXPECT_EQ(stopping, k + 500 >= csv.rows.size()) << "row " << k;
+  }
+  EXPECT_EQ(stopping_rows, 500u);
   // The commanded torque is what was applied; in the sim the measured torque adds the
   // firmware's gravity torque (Franka), which is large on joint 2 at home.
   EXPECT_GT(std::abs(csv.rows.back()[15 + 1] - csv.rows.back()[22 + 1]), 1.0);

@@ -11,18 +11,18 @@ namespace crisp::loop {
 
 enum class BackendStatus : std::uint8_t {
   kOk,
-  kTimeout,        // no answer in time (a silent bus, a stalled simulator)
-  kSilent,         // no answer, and the backend has stopped waiting (its own miss limit)
-  kError,          // the device reported an error
+  kTimeout,  // no answer in time (a silent bus, a stalled simulator)
+  kSilent,   // no answer, and the backend has stopped waiting (its own miss limit)
+  kError,    // the device reported an error
   kDisconnected,
 };
 
 struct BackendState {
-  double time = 0.0;       // backend time (s): simulation time or a monotonic clock
-  VectorX q;               // rad
-  VectorX qd;              // rad/s
-  VectorX tau_measured;    // measured joint torque (Nm)
-  VectorX tau_external;    // external torque estimate (Nm), empty if unknown
+  double time = 0.0;                 // backend time (s): simulation time or a monotonic clock
+  VectorX q;                         // rad
+  VectorX qd;                        // rad/s
+  VectorX tau_measured;              // measured joint torque (Nm)
+  VectorX tau_external;              // external torque estimate (Nm), empty if unknown
   Vector6 wrench = Vector6::Zero();  // end-effector wrench from an F/T sensor or estimate
   bool has_wrench = false;
 };

@@ -42,6 +42,9 @@ struct LoopConfig {
   // After a fault, stop this many seconds later (logging the safe state meanwhile);
   // < 0: stay in the safe state until stopped.
   double stop_after_fault_s = -1.0;
+  // requestDampedStop(): this many seconds of the safe state's torque (damping, reached at the
+  // torque-rate limit) before the loop ends, so an arm in motion comes to rest first.
+  double stop_damping_s = 0.0;
   std::size_t log_capacity = 0;  // TickRecords in the log ring (power of two); 0: no ring
   // With a free-running backend only: wait for ring space instead of dropping, so that no
   // record is lost (there is no deadline to miss).
@@ -76,7 +79,10 @@ class ControlLoop {
   // crisp-loop thread with the real-time settings and returns what they came to. Throws
   // std::runtime_error if the first read fails, or if settings are refused with kRequire.
   RealtimeReport start();
-  void requestStop() noexcept;
+  void requestStop() noexcept;  // ends the loop after the current tick
+  // Brings the arm to rest first: stop_damping_s of the safe state's torque (flag
+  // kLoopFlagStopping, not a fault), then the loop ends. Async-signal-safe.
+  void requestDampedStop() noexcept;
   // A fault from outside the loop: kExternal when a target stream found invalid input,
   // kLogWriteFailed when the log writer failed. The first request's reason is reported.
   void requestFault(FaultReason reason = FaultReason::kExternal) noexcept;
@@ -151,6 +157,8 @@ class ControlLoop {
   int backend_not_ok_run_ = 0;
   bool faulted_ = false;
   std::uint64_t fault_stop_tick_ = 0;
+  bool stopping_ = false;  // in a damped stop, until stopping_end_tick_
+  std::uint64_t stopping_end_tick_ = 0;
   std::uint32_t fault_reasons_seen_ = 0;
   LoopStatistics stats_;
   TickRecord record_;
@@ -158,6 +166,7 @@ class ControlLoop {
   std::thread thread_;
   std::atomic<int> go_{0};  // 0: wait, 1: tick, -1: leave without ticking
   std::atomic<bool> stop_{false};
+  std::atomic<bool> damped_stop_{false};
   std::atomic<FaultReason> external_fault_{FaultReason::kNone};  // the first request's reason
   std::atomic<bool> finished_{false};
   std::atomic<std::uint64_t> ticks_done_{0};

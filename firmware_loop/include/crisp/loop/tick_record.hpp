@@ -17,6 +17,7 @@ enum LoopFlag : std::uint32_t {
   kLoopFlagBackendNotOk = 1u << 21,       // this tick's read or write did not return kOk
   kLoopFlagOverrun = 1u << 22,            // the previous tick ended after this tick's deadline
   kLoopFlagParameters = 1u << 23,         // new parameters took effect at this tick
+  kLoopFlagStopping = 1u << 24,           // a damped stop: the safe state's torque, no fault
 };
 
 struct TickRecord {
