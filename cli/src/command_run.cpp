@@ -44,10 +44,10 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// The signal handler only sets this flag; the main thread stops the loop.
-// SIGINT and SIGTERM received: the first starts a damped stop, the second stops at once.
+// SIGINT and SIGTERM received, counted by the handler; the main thread acts on them: the
+// first starts a damped stop, the second stops at once.
 std::atomic<int> g_stop_signals{0};
-static_assert(std::atomic<bool>::is_always_lock_free);
+static_assert(std::atomic<int>::is_always_lock_free);  // async-signal-safe
 extern "C" void onStopSignal(int) { g_stop_signals.fetch_add(1); }
 
 struct RunOptions {
