@@ -196,8 +196,11 @@ bool MotorEmulator::silent(int joint) const {
 void MotorEmulator::run() {
   std::vector<pollfd> fds;
   for (const CanSocket& end : ends_) fds.push_back({end.fd(), POLLIN, 0});
-  while (!stop_.load()) {
-    double timeout = 0.002;  // wakes up to see stop_
+  for (;;) {
+    // Every frame the host sent before stop() is in the sockets already: one last pass after
+    // the request answers it, as motors on a real bus would (the host's exit frames above all).
+    const bool stopping = stop_.load();
+    double timeout = stopping ? 0.0 : 0.002;  // wakes up to see stop_
     {
       std::lock_guard lock(mutex_);
       for (const PendingReply& reply : pending_)
@@ -232,6 +235,7 @@ void MotorEmulator::run() {
         ++i;
       }
     }
+    if (stopping) return;
   }
 }
 
