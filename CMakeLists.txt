@@ -22,6 +22,11 @@ set(CRISP_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undef
 if(NOT DEFINED CMAKE_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)
 endif()
+# Batches of up to 16 sources (CMake's default is 8): each library is then one batch, the
+# subcommands two, and the heavy headers are parsed a third fewer times.
+if(NOT DEFINED CMAKE_UNITY_BUILD_BATCH_SIZE)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 16)
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -23,7 +23,7 @@
 namespace crisp::cli {
 namespace {
 
-constexpr double kRateHz = 1000.0;  // the loop rate of `crisp run`
+constexpr double kTrackingRateHz = 1000.0;  // the loop rate of `crisp run`
 
 VectorX homeOf(const RobotDescription& robot, const Model& model) {
   if (static_cast<int>(robot.home.size()) != model.dof())
@@ -45,7 +45,7 @@ presets::LoadedPreset loadShippedPreset(const RobotDescription& robot, const Mod
 // with its values; rotor inertia; for Franka the firmware's gravity compensation).
 sim::PlantOptions benchPlantOptions(const RobotDescription& robot, const Model& model,
                                     const VectorX& home) {
-  sim::PlantOptions plant = robotPlantOptions(robot, model, home, 1.0 / kRateHz, true);
+  sim::PlantOptions plant = robotPlantOptions(robot, model, home, 1.0 / kTrackingRateHz, true);
   plant.free_running = true;
   return plant;
 }
@@ -76,7 +76,7 @@ class BenchLoop {
         plant_(robot.mjcf_path, model, benchPlantOptions(robot, model, home_)),
         law_(controller_) {
     controller_.configure(model, preset_.parameters);
-    config_.rate_hz = kRateHz;
+    config_.rate_hz = kTrackingRateHz;
     config_.safety = robotSafetyConfig(robot, model);
     config_.stop_after_fault_s = 0.2;
   }
@@ -88,7 +88,7 @@ class BenchLoop {
 
   LoopRun run(const loop::TargetSchedule& schedule, double duration_s, bool keep_records) {
     config_.schedule = &schedule;
-    config_.max_ticks = static_cast<std::uint64_t>(std::llround(duration_s * kRateHz));
+    config_.max_ticks = static_cast<std::uint64_t>(std::llround(duration_s * kTrackingRateHz));
     config_.log_capacity = keep_records ? (1u << 14) : 0;
     config_.wait_for_log_space = keep_records;
     loop_ = std::make_unique<loop::ControlLoop>(model_, plant_, law_, config_);
@@ -181,7 +181,7 @@ StepResult measureStep(const std::vector<RunRecord>& records, std::size_t begin,
   step.steady_rotation_error_rad = steady_rotation / std::max(steady_count, 1);
   step.settled = last_outside < t_end;
   step.settling_time_s =
-      step.settled ? std::max(0.0, last_outside + 1.0 / kRateHz - t_begin) : options.hold_s;
+      step.settled ? std::max(0.0, last_outside + 1.0 / kTrackingRateHz - t_begin) : options.hold_s;
   return step;
 }
 
@@ -280,10 +280,12 @@ PresetTracking benchPresetTracking(const RobotDescription& robot, const Model& m
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const double t_begin = options.initial_hold_s + static_cast<double>(i) * options.hold_s;
     const double t_end = t_begin + options.hold_s;
-    while (begin < run.records.size() && run.records[begin].sample.t < t_begin - 0.5 / kRateHz)
+    while (begin < run.records.size() &&
+           run.records[begin].sample.t < t_begin - 0.5 / kTrackingRateHz)
       ++begin;
     std::size_t end = begin;
-    while (end < run.records.size() && run.records[end].sample.t < t_end - 0.5 / kRateHz) ++end;
+    while (end < run.records.size() && run.records[end].sample.t < t_end - 0.5 / kTrackingRateHz)
+      ++end;
     if (end > begin) result.steps.push_back(measureStep(run.records, begin, end, t_begin, options));
     begin = end;
   }

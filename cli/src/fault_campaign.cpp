@@ -15,7 +15,6 @@ namespace {
 
 using loop::InjectedFault;
 
-constexpr double kRateHz = 1000.0;
 constexpr std::uint64_t kInjectTick = 500;  // 0.5 s into a motion
 constexpr double kTargetRateHz = 30.0;      // a policy's rate
 
@@ -30,9 +29,9 @@ std::string poseLine(const Transform& pose) {
 std::vector<StreamLine> circleTargets(const Transform& start, std::uint64_t end_tick) {
   std::vector<StreamLine> lines;
   for (int i = 0;; ++i) {
-    const auto tick = static_cast<std::uint64_t>(std::llround(i * kRateHz / kTargetRateHz));
+    const auto tick = static_cast<std::uint64_t>(std::llround(i * kCampaignRateHz / kTargetRateHz));
     if (tick >= end_tick) break;
-    const double angle = 2.0 * M_PI * 0.5 * static_cast<double>(tick) / kRateHz;
+    const double angle = 2.0 * M_PI * 0.5 * static_cast<double>(tick) / kCampaignRateHz;
     Transform pose = start;
     pose.translation += Vector3d(0.0, 0.03 * std::sin(angle), 0.03 * (std::cos(angle) - 1.0));
     lines.push_back({tick, poseLine(pose)});

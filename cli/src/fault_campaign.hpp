@@ -14,6 +14,8 @@
 
 namespace crisp::cli {
 
+inline constexpr double kCampaignRateHz = 1000.0;  // the loop rate of `crisp run`
+
 // What the robot does about a fault.
 enum class FaultResponse {
   kKeepsRunning,  // no fault, no hold: tolerated (and counted)

@@ -18,11 +18,6 @@
 #include "robot_plant.hpp"
 
 namespace crisp::cli {
-namespace {
-
-constexpr double kRateHz = 1000.0;
-
-}  // namespace
 
 FaultObservation runLoopCase(const FaultCase& fault_case, const CampaignContext& context,
                              const Model& model) {
@@ -36,7 +31,8 @@ FaultObservation runLoopCase(const FaultCase& fault_case, const CampaignContext&
   const presets::LoadedPreset preset =
       presets::loadRobotPreset(std::filesystem::path(robot.preset_path).parent_path().string(),
                                "cartesian_impedance", model);
-  sim::PlantOptions plant_options = robotPlantOptions(robot, model, home, 1.0 / kRateHz, true);
+  sim::PlantOptions plant_options =
+      robotPlantOptions(robot, model, home, 1.0 / kCampaignRateHz, true);
   plant_options.free_running = true;
   sim::MujocoPlant plant(robot.mjcf_path, model, plant_options);
   loop::FaultInjectingBackend backend(plant, fault_case.injection);
@@ -45,7 +41,7 @@ FaultObservation runLoopCase(const FaultCase& fault_case, const CampaignContext&
   loop::ControllerLaw law(controller);
 
   loop::LoopConfig config;
-  config.rate_hz = kRateHz;
+  config.rate_hz = kCampaignRateHz;
   config.max_ticks = fault_case.ticks;
   config.safety = robotSafetyConfig(robot, model);
   config.stop_after_fault_s = 0.2;
