@@ -1,10 +1,25 @@
 include(GoogleTest)
 
+# The tests' own code is compiled with less optimisation than the code under test (the
+# libraries and the crisp binary keep the build's): at -O0 in sanitizer builds, in half the
+# time, and at -O1 in optimised builds, where -O3 took a third longer and gained the tests
+# nothing. OPTIMIZED tests (below) keep the build's level.
 if(CRISP_SANITIZE)
-  # In sanitizer builds the tests' own code is compiled at -O0, in half the time; the code
-  # under test (the libraries and the crisp binary) keeps the build's optimisation.
-  add_compile_options(-O0)
+  set(CRISP_TEST_OPTIMIZATION -O0)
+  set(CRISP_TEST_OPTIMIZED_LEVEL -O1)
+elseif(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo|MinSizeRel)$")
+  set(CRISP_TEST_OPTIMIZATION -O1)
+  string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
+  string(REGEX MATCH "-O[0-9s]" CRISP_TEST_OPTIMIZED_LEVEL "${CMAKE_CXX_FLAGS_${build_type}}")
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 at -O1 warns falsely on std::string's operator+ chains (a 32-byte string
+    # "written past its end", GCC bug 105651, and its -Wstringop-overflow and -overread
+    # twins); the sanitizer builds check the tests' real bounds.
+    list(APPEND CRISP_TEST_OPTIMIZATION -Wno-array-bounds -Wno-stringop-overflow
+                                        -Wno-stringop-overread)
+  endif()
 endif()
+add_compile_options(${CRISP_TEST_OPTIMIZATION})
 
 # One precompiled header for every test executable: GoogleTest, Eigen, nlohmann/json and the
 # model and controller headers took most of each test's compile time (5 of 7 s for a small
@@ -24,14 +39,15 @@ target_precompile_headers(crisp_test_pch PRIVATE
 # executable whose tests ctest runs one per process. A suite named in WHOLE_SUITES is one
 # ctest test instead: its fixture's SetUpTestSuite (a simulated log, a benchmark run) is
 # expensive and would be redone by every process. OPTIMIZED keeps the build's optimisation
-# in sanitizer builds (where tests are otherwise compiled at -O0), for tests whose own code
-# does the heavy work; those compile without the shared header, which is built at -O0.
+# (where tests are otherwise compiled at -O0 or -O1), for tests whose own code does the heavy
+# work; those compile without the shared header, which is built at the tests' level (GCC 12
+# crashes on a header built at -O1 used at -O3; clang refuses one from -O0 at -O1).
 function(crisp_add_test name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "OPTIMIZED" "" "WHOLE_SUITES")
   add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE GTest::gtest_main crisp::core crisp::sim)
-  if(arg_OPTIMIZED AND CRISP_SANITIZE)
-    target_compile_options(${name} PRIVATE -O1)
+  if(arg_OPTIMIZED AND CRISP_TEST_OPTIMIZATION)
+    target_compile_options(${name} PRIVATE ${CRISP_TEST_OPTIMIZED_LEVEL})
   else()
     target_precompile_headers(${name} REUSE_FROM crisp_test_pch)
   endif()
