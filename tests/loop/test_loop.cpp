@@ -265,16 +265,25 @@ TEST(ControlLoop, AJointBeyondItsLimitPlusTheMarginFaults) {
   EXPECT_NE(text.find("fr3_joint4"), std::string::npos) << text;
 }
 
-TEST(ControlLoop, ABackendThatStopsAnsweringTripsAFaultAfterNTicks) {
+// 60 ticks whose backend reports `status` from tick 20 on, with a timeout of 5 ticks.
+struct BackendStatusRun {
+  LoopStatistics statistics;
+  std::vector<TickRecord> records;
+};
+BackendStatusRun runWithBackendStatusFromTick20(BackendStatus status) {
   Fixture f;
   f.config.max_ticks = 60;
   f.config.safety.backend_timeout_ticks = 5;
-  f.backend.status = BackendStatus::kTimeout;
+  f.backend.status = status;
   f.backend.status_from = 20;
   f.backend.status_until = 1000;
   ControlLoop loop(f.model, f.backend, f.law, f.config);
-  const std::vector<TickRecord> records = f.run(loop);
-  const LoopStatistics& s = loop.statistics();
+  std::vector<TickRecord> records = f.run(loop);
+  return {loop.statistics(), std::move(records)};
+}
+
+TEST(ControlLoop, ABackendThatStopsAnsweringTripsAFaultAfterNTicks) {
+  const auto [s, records] = runWithBackendStatusFromTick20(BackendStatus::kTimeout);
   ASSERT_TRUE(s.faulted());
   EXPECT_EQ(s.faults[0].reason, FaultReason::kBackendTimeout);
   EXPECT_EQ(s.faults[0].tick, 24u);
@@ -288,15 +297,7 @@ TEST(ControlLoop, ABackendThatStopsAnsweringTripsAFaultAfterNTicks) {
 // A backend that has given up on its own (a CAN bus past its motors' miss limit, the motors
 // already off) is not waited for.
 TEST(ControlLoop, ABackendThatHasGivenUpTripsAFaultAtOnce) {
-  Fixture f;
-  f.config.max_ticks = 60;
-  f.config.safety.backend_timeout_ticks = 5;
-  f.backend.status = BackendStatus::kSilent;
-  f.backend.status_from = 20;
-  f.backend.status_until = 1000;
-  ControlLoop loop(f.model, f.backend, f.law, f.config);
-  const std::vector<TickRecord> records = f.run(loop);
-  const LoopStatistics& s = loop.statistics();
+  const auto [s, records] = runWithBackendStatusFromTick20(BackendStatus::kSilent);
   ASSERT_TRUE(s.faulted());
   EXPECT_EQ(s.faults[0].reason, FaultReason::kBackendTimeout);
   EXPECT_EQ(s.faults[0].tick, 20u);
