@@ -5,6 +5,7 @@
 #include <sys/socket.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <thread>
 #include <vector>
@@ -335,6 +336,23 @@ TEST_F(ScriptedBus, NonFiniteTorqueFaultsToTheSafeState) {
   ASSERT_EQ(frames.size(), 4u);
   EXPECT_FALSE(decodeSpecial(frameData(frames[0])));
   EXPECT_EQ(decodeSpecial(frameData(frames[3])), SpecialFrame::kExitMotorMode);
+}
+
+// After a fault nothing reads the motors' answers to its zero-torque and exit frames; stop()
+// sends its own and must wait for their answers too, not take the fault's for them.
+TEST_F(ScriptedBus, StopAfterAFaultWaitsForTheAnswersToItsOwnFrames) {
+  startWith({true, true});
+  ASSERT_EQ(backend->write(torque(std::nan(""), 0)), loop::BackendStatus::kError);
+  const std::vector<can_frame> fault_frames = receiveAll(motor_end);
+  ASSERT_EQ(fault_frames.size(), 4u);
+  for (int i = 0; i < 2; ++i) answer(0.0, 0.0);  // the fault's four frames, answered
+  const auto begin = std::chrono::steady_clock::now();
+  backend->stop();  // its four frames stay unanswered: it waits out startup_timeout (0.2 s)
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  EXPECT_GE(waited, 0.19);
+  EXPECT_EQ(receiveAll(motor_end).size(), 4u);
+  EXPECT_FALSE(backend->running());
 }
 
 TEST_F(ScriptedBus, ClosedPeerIsADisconnect) {

@@ -305,7 +305,11 @@ void CanBackend::enterSafeState() noexcept {
   sendZeroTorque();
   sendToAll(encodeSpecial(SpecialFrame::kExitMotorMode));
   motors_enabled_ = false;
-  for (int j = 0; j < dof(); ++j) motors_[j].awaiting = false;
+  unanswered_frames_ += 2 * dof();
+  for (int j = 0; j < dof(); ++j) {
+    if (motors_[j].awaiting) ++unanswered_frames_;
+    motors_[j].awaiting = false;
+  }
 }
 
 void CanBackend::raiseFault(CanFault fault, int joint, std::uint8_t status, int error) noexcept {
@@ -485,6 +489,7 @@ void CanBackend::start(const loop::BackendState& /*initial: the motors say where
   }
   unknown_frames_.store(0);
   ticks_.store(0);
+  unanswered_frames_ = 0;
   fault_.store(CanFault::kNone);
   fault_joint_ = -1;
   for (Bus& bus : buses_) {  // whatever was on the bus before us
@@ -568,11 +573,11 @@ void CanBackend::start(const loop::BackendState& /*initial: the motors say where
 
 void CanBackend::stop() noexcept {
   if (!running_) return;
-  // Replies to the last tick's commands may still be on their way; they come before the
-  // answers to the zero-torque and exit frames, so they count towards the wait too.
-  int expected = 2 * dof();
-  for (int j = 0; j < dof(); ++j) expected += motors_[j].awaiting ? 1 : 0;
+  // Replies to the last tick's commands, and after a fault to its safe-state frames, may
+  // still be on their way; they come before the answers to the zero-torque and exit frames
+  // sent now, so they count towards the wait too.
   enterSafeState();
+  const int expected = unanswered_frames_;
   // Let the frames leave and the motors answer before the caller closes the sockets.
   const double deadline = monotonicSeconds() + config_.options.startup_timeout;
   std::array<pollfd, kMaxDof> fds{};

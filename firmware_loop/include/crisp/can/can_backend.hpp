@@ -127,6 +127,10 @@ class CanBackend final : public loop::Backend {
   double start_time_ = 0.0;
   bool running_ = false;
   bool motors_enabled_ = false;
+  // Answers still to come for the frames of each safe-state entry (a fault's, stop()'s) and
+  // the commands awaiting theirs then: after a fault nothing reads them, so stop() waits for
+  // them all, not only for as many as its own frames.
+  int unanswered_frames_ = 0;
   std::atomic<CanFault> fault_{CanFault::kNone};
   int fault_joint_ = -1;
   std::uint8_t fault_status_ = 0;
