@@ -46,8 +46,11 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::atomic<bool> g_teleop_stop{false};
-extern "C" void onTeleopSignal(int) { g_teleop_stop.store(true); }
+// SIGINT and SIGTERM received, counted by the handler; the main thread acts on them: the
+// first starts a damped stop of both arms, the second stops them at once.
+std::atomic<int> g_teleop_stop_signals{0};
+static_assert(std::atomic<int>::is_always_lock_free);  // async-signal-safe
+extern "C" void onTeleopSignal(int) { g_teleop_stop_signals.fetch_add(1); }
 
 constexpr double kLoopRate = 1000.0;
 constexpr std::size_t kRecordCapacity = 1u << 13;
@@ -79,6 +82,7 @@ struct TeleopOptions {
   std::string scene;  // default: table with --operator press, else none
   double scene_distance = 0.1;
   double stop_after_fault = 1.0;
+  double stop_damping = 0.5;
   std::string inject_fault;
   std::string realtime;
   int priority = 80;
@@ -223,6 +227,8 @@ void validate(const TeleopOptions& o) {
   if (!(o.operator_period > 0.0)) throw UsageError("--operator-period must be > 0 s");
   if (!(o.nullspace_hold >= 0.0)) throw UsageError("--nullspace-hold must be >= 0 Nm/rad");
   if (!(o.stop_after_fault >= 0.0)) throw UsageError("--stop-after-fault must be >= 0 s");
+  if (!(o.stop_damping >= 0.0 && o.stop_damping <= 10.0))
+    throw UsageError("--stop-damping must be within 0..10 s");
   if (!(o.scene_distance > 0.0)) throw UsageError("--scene-distance must be > 0 m");
   if (o.priority < 1 || o.priority > 99) throw UsageError("--priority must be within 1..99");
 }
@@ -283,7 +289,7 @@ void installTeleopStopHandlers() {
   struct sigaction action {};
   action.sa_handler = onTeleopSignal;
   sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESETHAND;  // a second Ctrl-C ends the process the usual way
+  action.sa_flags = 0;  // a second Ctrl-C is counted too: it ends the damped stop
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
 }
@@ -499,6 +505,7 @@ int teleopCommand(TeleopOptions o) {
     config.realtime.mode = realtime_mode;
     config.realtime.priority = o.priority;
     config.stop_after_fault_s = o.stop_after_fault;
+    config.stop_damping_s = o.stop_damping;
     // A slow stream must not trip the follower's hold between two targets.
     if (o.stream_rate > 0.0)
       for (const loop::TargetKind kind : {loop::TargetKind::kPose, loop::TargetKind::kJoint})
@@ -532,7 +539,7 @@ int teleopCommand(TeleopOptions o) {
         std::make_unique<teleop::RecordWriter>(o.record, leader.model->dof(), follower.model->dof(),
                                                *ring, o.plot.empty() ? 0 : kPlotEvery);
 
-  g_teleop_stop.store(false);
+  g_teleop_stop_signals.store(0);
   installTeleopStopHandlers();
   std::vector<std::string> problems;
   {
@@ -562,8 +569,13 @@ int teleopCommand(TeleopOptions o) {
   const auto wall_start = std::chrono::steady_clock::now();
   bool by_signal = false;
   while (leader_loop.running() || follower_loop.running()) {
-    if (g_teleop_stop.load()) {
+    const int stop_signals = g_teleop_stop_signals.load();
+    if (stop_signals >= 1 && !by_signal) {
       by_signal = true;
+      leader_loop.requestDampedStop();
+      follower_loop.requestDampedStop();
+    }
+    if (stop_signals >= 2) {
       leader_loop.requestStop();
       follower_loop.requestStop();
     }
@@ -703,6 +715,9 @@ void addTeleopCommand(CLI::App& app, int& exit_code) {
                       "Sim: table or wall distance from the follower's start (m, default 0.1)");
   command->add_option("--stop-after-fault", options->stop_after_fault,
                       "Seconds in the safe state after a fault before stopping (default 1)");
+  command->add_option("--stop-damping", options->stop_damping,
+                      "On SIGINT/SIGTERM: seconds of both arms' safe-state damping before "
+                      "stopping (default 0.5; 0: stop at once; a second signal stops at once)");
   command->add_option("--inject-fault", options->inject_fault,
                       "Test: fault one arm at a time, leader@SECONDS or follower@SECONDS");
   auto* realtime =

@@ -1,10 +1,7 @@
 // `crisp run` as users' scripts see it: the JSON summary, the log CSV (one row per tick,
 // parsing back), a clean stop on SIGINT, and errors for bad input before anything starts.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,12 +11,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
 #include "shell_command.hpp"
 #include "temp_path.hpp"
-
-extern char** environ;
 
 namespace crisp {
 namespace {
@@ -110,26 +104,11 @@ TEST(RunCli, SigintStopsCleanlyWithACompleteLogThatParsesBack) {
   const std::string log = temp("crisp_run_sigint.csv");
   const std::string out = temp("crisp_run_sigint.json");
   std::remove(log.c_str());
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  std::vector<std::string> args = {CRISP_BINARY, "run",   "--robot", "fr3",   "--demo",
-                                   "circle",     "--log", log,       "--json"};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, CRISP_BINARY, &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
   // Real time, no duration: it runs until the signal.
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  ASSERT_EQ(kill(pid, SIGINT), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
-  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const int exit_code = test::runThenSignal(
+      {CRISP_BINARY, "run", "--robot", "fr3", "--demo", "circle", "--log", log, "--json"}, out,
+      std::chrono::milliseconds(1500), SIGINT);
+  EXPECT_EQ(exit_code, 0);
 
   std::ifstream json_file(out);
   const nlohmann::json r = nlohmann::json::parse(json_file);

@@ -4,6 +4,7 @@
 // recording.
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sys/wait.h>
 #include "shell_command.hpp"
 
@@ -111,6 +112,51 @@ TEST(TeleopCli, FollowerTracksTheLeaderAt30HzAndAtEveryTick) {
             at30["follower_tracking"]["position_rms_m"].get<double>());
   // The leader really moved (the test would be empty otherwise): the hand needed force.
   EXPECT_GT(at30["operator"]["hand_force_max_n"].get<double>(), 1.0);
+}
+
+// SIGINT in the middle of the operator's circle, in real time: both arms in the safe state's
+// damping for the default --stop-damping 0.5 s (flag 1 << 24), no fault, the follower at
+// rest at the end, the recording complete.
+TEST(TeleopCli, SigintDampsBothArmsToRestThenStops) {
+  const std::string path = tempPath("crisp_teleop_sigint");
+  const std::string out = tempPath("crisp_teleop_sigint_out");
+  const int exit_code = test::runThenSignal(
+      {CRISP_BINARY, "teleop", "fr3:sim", "fr3:sim", "--record", path, "--json", "--no-status"},
+      out, std::chrono::milliseconds(2500), SIGINT);
+  EXPECT_EQ(exit_code, 0);
+  std::ifstream out_file(out);
+  const nlohmann::json j = nlohmann::json::parse(out_file, nullptr, false);
+  ASSERT_FALSE(j.is_discarded());
+  EXPECT_EQ(j["stopped_by"], "signal");
+  EXPECT_TRUE(j["faults"].empty()) << j["faults"].dump();
+
+  const auto record = readRecord(path);
+  const std::vector<double>& leader_flags = record.at("leader_flags");
+  const std::vector<double>& follower_flags = record.at("follower_flags");
+  const std::size_t rows = follower_flags.size();
+  ASSERT_GT(rows, 1000u);
+  const auto stopping = [](double flags) {
+    return (static_cast<std::uint32_t>(flags) & (1u << 24)) != 0;
+  };
+  const std::size_t leader_stopping =
+      std::count_if(leader_flags.begin(), leader_flags.end(), stopping);
+  const std::size_t follower_stopping =
+      std::count_if(follower_flags.begin(), follower_flags.end(), stopping);
+  // One loop may see the request a tick before the other.
+  EXPECT_NEAR(static_cast<double>(leader_stopping), 500.0, 2.0);
+  EXPECT_NEAR(static_cast<double>(follower_stopping), 500.0, 2.0);
+  for (std::size_t k = 0; k + 502 < rows; ++k) ASSERT_FALSE(stopping(follower_flags[k])) << k;
+  // The follower tracked the moving leader when the signal came, and is at rest at the end.
+  const auto fastest_joint = [&](std::size_t row) {
+    double fastest = 0.0;
+    for (int i = 1; i <= 7; ++i)
+      fastest = std::max(fastest, std::abs(record.at("follower_qd" + std::to_string(i))[row]));
+    return fastest;
+  };
+  EXPECT_GT(fastest_joint(rows - 501), 0.01);
+  EXPECT_LT(fastest_joint(rows - 1), 0.005);
+  std::filesystem::remove(path);
+  std::filesystem::remove(out);
 }
 
 TEST(TeleopCli, JointModeTracksTheLeadersJoints) {
