@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <time.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -115,8 +116,16 @@ ControlLoop::ControlLoop(const Model& model, Backend& backend, ControlLaw& law,
   safe_tau_ = VectorX::Zero(n);
   hard_step_ = hardTorqueStep(safety.hard, n, config.rate_hz);
   record_.dof = n;
+  takeTrajectorySettings();
   if (config.schedule != nullptr) {
     scripted_kinds_ = config.schedule->kinds();
+    // An interpolated script follows its samples as trajectories.
+    if (interpolate_schedule_ && (scripted_kinds_.contains(TargetKind::kPose) ||
+                                  scripted_kinds_.contains(TargetKind::kJoint))) {
+      scripted_kinds_ = scripted_kinds_ | TargetKind::kTrajectory;
+    }
+    if (scripted_kinds_.contains(TargetKind::kTrajectory))
+      script_trajectory_ = std::make_unique<TargetTrajectory>();
     if (!scripted_kinds_.empty())
       schedule_publisher_.emplace(claimTargets(config.schedule_source, scripted_kinds_));
   }
@@ -172,6 +181,8 @@ RealtimeReport ControlLoop::start() {
   targets_.stiffness.setZero();
   targets_.has_stiffness = false;
   targets_.feedback_torque = VectorX::Zero(n);
+  targets_.reference_qd.resize(0);
+  law_reference_pose_ = initial_pose_;
   if (gripper_active_) {
     const GripperReading& g = initial_state_.gripper;
     if (!g.present || !std::isfinite(g.opening))
@@ -245,6 +256,8 @@ TargetPublisher ControlLoop::claimTargets(const std::string& source, TargetKinds
     publisher.stiffness_.emplace(stiffness_in_.claimWriter(source));
   if (kinds.contains(TargetKind::kGripper))
     publisher.gripper_.emplace(gripper_in_.claimWriter(source));
+  if (kinds.contains(TargetKind::kTrajectory))
+    publisher.trajectory_.emplace(trajectory_in_.claimWriter(source));
   return publisher;
 }
 
@@ -264,6 +277,8 @@ std::string ControlLoop::targetWriter(TargetKind kind) const {
       return stiffness_in_.writer();
     case TargetKind::kGripper:
       return gripper_in_.writer();
+    case TargetKind::kTrajectory:
+      return trajectory_in_.writer();
   }
   return {};
 }
@@ -293,16 +308,7 @@ void ControlLoop::takeTargets(double now, std::uint32_t& flags) noexcept {
     const ScheduledTarget* sample = config_.schedule->at(now, schedule_cursor_);
     if (sample != nullptr && sample != schedule_sample_) {
       schedule_sample_ = sample;
-      if (sample->has_pose) schedule_publisher_->publishPose(sample->pose);
-      if (sample->has_joint) schedule_publisher_->publishJoint(sample->q, VectorX());
-      const control::GripperCommand& g = sample->gripper;
-      if (sample->has_gripper &&
-          (!schedule_gripper_sent_ || g.opening != schedule_gripper_.opening ||
-           g.speed != schedule_gripper_.speed || g.force != schedule_gripper_.force)) {
-        schedule_publisher_->publishGripper(g);
-        schedule_gripper_ = g;
-        schedule_gripper_sent_ = true;
-      }
+      publishScript(*sample, now);
     }
   }
   // Mailboxes: a fresh value resets its kind's watchdog, unless a script wrote it.
@@ -312,10 +318,15 @@ void ControlLoop::takeTargets(double now, std::uint32_t& flags) noexcept {
     ++stats_.targets_received[static_cast<int>(kind)];
   };
   if (pose_in_.update()) {
+    // A single target takes over from a trajectory (the target filter starts where its
+    // reference was).
+    if (reference_.active() && reference_.space() == TrajectorySpace::kPose) reference_.stop();
     targets_.pose = pose_in_.read();
+    if (estimate_held_velocity_) estimateHeldVelocity(targets_.pose, now);
     received(TargetKind::kPose);
   }
   if (joint_in_.update()) {
+    if (reference_.active() && reference_.space() == TrajectorySpace::kJoint) reference_.stop();
     targets_.q = joint_in_.read().q;
     targets_.qd = joint_in_.read().qd;
     joint_target_given_ = true;
@@ -334,13 +345,48 @@ void ControlLoop::takeTargets(double now, std::uint32_t& flags) noexcept {
     if (gripper_active_) gripper_.command(gripper_in_.read());
     received(TargetKind::kGripper);
   }
-  // Silent kinds: hold what is measured now.
-  if (watchdog_.goesStale(TargetKind::kPose, now) && backend_state_.q.allFinite())
+  if (trajectory_in_.update()) {
+    const TargetTrajectory& trajectory = trajectory_in_.read();
+    const double stamp = trajectory.has_stamp ? trajectory.stamp : now;
+    if (reference_.active() && stamp < reference_stamp_) {
+      ++stats_.trajectories_stale;  // overtaken in transit by a newer one
+    } else if (trajectoryUsable(trajectory, model_,
+                                gripper_active_ ? &gripper_.parameters() : nullptr, now)) {
+      reference_stamp_ = stamp;
+      startTrajectory(trajectory, now);
+      received(TargetKind::kTrajectory);
+    } else {
+      ++stats_.trajectories_refused;
+    }
+  }
+  followReference(now, flags);
+  // Silent kinds: hold what is measured now. A pose or joint target that a trajectory drives is
+  // the trajectory's to hold.
+  const bool pose_followed = reference_.active() && reference_.space() == TrajectorySpace::kPose;
+  const bool joint_followed = reference_.active() && reference_.space() == TrajectorySpace::kJoint;
+  if (!pose_followed && watchdog_.goesStale(TargetKind::kPose, now) &&
+      backend_state_.q.allFinite()) {
     targets_.pose = measuredPose(backend_state_.q);
-  if (watchdog_.goesStale(TargetKind::kJoint, now) && backend_state_.q.allFinite()) {
+    held_pose_time_ = -1.0;
+    targets_.has_reference_motion = false;
+  }
+  if (!joint_followed && watchdog_.goesStale(TargetKind::kJoint, now) &&
+      backend_state_.q.allFinite()) {
     targets_.q = backend_state_.q;
     targets_.qd.setZero();
   }
+  if (watchdog_.goesStale(TargetKind::kTrajectory, now) && reference_.active()) {
+    reference_.stop();
+    targets_.smooth_reference = false;
+    targets_.has_reference_motion = false;
+    targets_.reference_qd.resize(0);
+    if (backend_state_.q.allFinite()) {
+      targets_.pose = measuredPose(backend_state_.q);
+      targets_.q = backend_state_.q;
+      targets_.qd.setZero();
+    }
+  }
+  if (watchdog_.holding(TargetKind::kTrajectory)) flags |= kLoopFlagWatchdogTrajectory;
   if (watchdog_.goesStale(TargetKind::kWrench, now)) targets_.wrench.setZero();
   if (watchdog_.goesStale(TargetKind::kStiffness, now)) targets_.has_stiffness = false;
   (void)watchdog_.goesStale(TargetKind::kGripper, now);  // counted; the target is held
@@ -348,6 +394,156 @@ void ControlLoop::takeTargets(double now, std::uint32_t& flags) noexcept {
   if (watchdog_.holding(TargetKind::kJoint)) flags |= kLoopFlagWatchdogJoint;
   if (watchdog_.holding(TargetKind::kWrench)) flags |= kLoopFlagWatchdogWrench;
   if (watchdog_.holding(TargetKind::kStiffness)) flags |= kLoopFlagWatchdogStiffness;
+}
+
+void ControlLoop::publishScript(const ScheduledTarget& sample, double now) noexcept {
+  TargetPublisher& publisher = *schedule_publisher_;
+  if (sample.trajectory) {
+    // A repeating script's chunks come again each period, stamped on this period's clock.
+    const TargetTrajectory& chunk = *sample.trajectory;
+    const double period = config_.schedule->repeatPeriod();
+    if (period > 0.0 && chunk.has_stamp) {
+      TargetTrajectory& shifted = *script_trajectory_;
+      shifted.space = chunk.space;
+      shifted.has_stamp = true;
+      shifted.stamp = chunk.stamp + (now - std::fmod(now, period));
+      shifted.size = chunk.size;
+      std::copy_n(chunk.points.begin(), chunk.size, shifted.points.begin());
+      publisher.publishTrajectory(shifted);
+    } else {
+      publisher.publishTrajectory(chunk);
+    }
+  }
+  // Interpolated: the samples from this one on, as a trajectory; else sample and hold.
+  const bool interpolated = interpolate_schedule_ && script_trajectory_ &&
+                            publisher.kinds().contains(TargetKind::kTrajectory) &&
+                            (sample.has_pose || sample.has_joint) &&
+                            config_.schedule->window(now, schedule_cursor_, *script_trajectory_);
+  if (interpolated) {
+    publisher.publishTrajectory(*script_trajectory_);
+  } else {
+    if (sample.has_pose) publisher.publishPose(sample.pose);
+    if (sample.has_joint) publisher.publishJoint(sample.q, VectorX());
+  }
+  const control::GripperCommand& g = sample.gripper;
+  if (sample.has_gripper &&
+      (!schedule_gripper_sent_ || g.opening != schedule_gripper_.opening ||
+       g.speed != schedule_gripper_.speed || g.force != schedule_gripper_.force)) {
+    publisher.publishGripper(g);
+    schedule_gripper_ = g;
+    schedule_gripper_sent_ = true;
+  }
+}
+
+void ControlLoop::takeTrajectorySettings() noexcept {
+  const control::ControllerParameters* p = law_.parameters();
+  const control::ControllerParameters defaults;
+  const control::ControllerParameters& active = p != nullptr ? *p : defaults;
+  reference_limits_.min_lead = active.trajectory.min_lead;
+  reference_limits_.max_acceleration = active.trajectory.max_acceleration;
+  interpolate_schedule_ = active.trajectory.interpolate_timed_targets;
+  estimate_held_velocity_ = active.feedforward.held_target_velocity;
+}
+
+void ControlLoop::startTrajectory(const TargetTrajectory& trajectory, double now) noexcept {
+  const int n = model_.dof();
+  // The first knot: the reference in force now, so that nothing jumps at the switch.
+  ReferenceState& from = reference_state_;
+  if (reference_.active() && reference_.space() == trajectory.space) {
+    reference_.evaluate(now, from);
+  } else if (trajectory.space == TrajectorySpace::kPose) {
+    from.pose = law_reference_pose_;
+    from.twist = targets_.has_reference_motion ? targets_.reference_twist : Vector6::Zero();
+  } else {
+    from.q = targets_.q;
+    from.qd = targets_.qd.size() == n ? targets_.qd : VectorX(VectorX::Zero(n));
+  }
+  stats_.trajectory_points_skipped +=
+      static_cast<std::uint64_t>(reference_.start(trajectory, now, from, reference_limits_));
+  trajectory_switched_ = true;
+}
+
+void ControlLoop::followReference(double now, std::uint32_t& flags) noexcept {
+  if (!reference_.active()) {
+    targets_.smooth_reference = false;
+    // A held target's estimate lasts while the stream does (3 intervals), then it is at rest.
+    if (!estimate_held_velocity_ || held_pose_time_ < 0.0 ||
+        now - held_pose_time_ > 3.0 * held_interval_) {
+      targets_.has_reference_motion = false;
+    }
+    previous_reference_twist_ =
+        targets_.has_reference_motion ? targets_.reference_twist : Vector6::Zero();
+    return;
+  }
+  flags |= kLoopFlagTrajectory;
+  ReferenceState& r = reference_state_;
+  reference_.evaluate(now, r);
+  targets_.smooth_reference = true;
+  targets_.has_reference_motion = true;
+  if (reference_.space() == TrajectorySpace::kPose) {
+    targets_.pose = r.pose;
+    targets_.reference_twist = r.twist;
+    targets_.reference_acceleration = r.acceleration;
+    targets_.reference_qd.resize(0);
+  } else {
+    // The pose target follows the joint reference: its forward kinematics, twist J qd and
+    // acceleration J qdd + (dJ/dt) qd (the last by a central difference along qd).
+    targets_.q = r.q;
+    targets_.qd.setZero();
+    targets_.reference_qd = r.qd;
+    targets_.pose = measuredPose(r.q);
+    constexpr double kStep = 1e-4;  // s
+    const Matrix6X& jacobian =
+        frameJacobian(model_, data_, r.q, model_.end_effector, ReferenceFrame::kLocalWorldAligned);
+    targets_.reference_twist = jacobian * r.qd;
+    targets_.reference_acceleration = jacobian * r.qdd;
+    const VectorX ahead = r.q + kStep * r.qd;
+    const Vector6 twist_ahead = frameJacobian(model_, data_, ahead, model_.end_effector,
+                                              ReferenceFrame::kLocalWorldAligned) *
+                                r.qd;
+    const VectorX behind = r.q - kStep * r.qd;
+    const Vector6 twist_behind = frameJacobian(model_, data_, behind, model_.end_effector,
+                                               ReferenceFrame::kLocalWorldAligned) *
+                                 r.qd;
+    targets_.reference_acceleration += (twist_ahead - twist_behind) / (2.0 * kStep);
+    joint_target_given_ = true;
+  }
+  if (trajectory_switched_) {
+    stats_.reference_velocity_jump_max = std::fmax(
+        stats_.reference_velocity_jump_max,
+        (targets_.reference_twist.head<3>() - previous_reference_twist_.head<3>()).norm());
+    trajectory_switched_ = false;
+  }
+  previous_reference_twist_ = targets_.reference_twist;
+  // Until its last point a trajectory is fresh; after it, a held target for the watchdog.
+  if (now <= reference_.endTime() && !scripted_kinds_.contains(TargetKind::kTrajectory))
+    watchdog_.fresh(TargetKind::kTrajectory, now);
+  double opening = 0.0;
+  if (gripper_active_ && reference_.gripperAt(now, opening) && opening != trajectory_gripper_) {
+    gripper_.command(control::GripperCommand{opening, 0.0, 0.0});
+    trajectory_gripper_ = opening;
+  }
+}
+
+void ControlLoop::estimateHeldVelocity(const Transform& pose, double now) noexcept {
+  // The velocity of a stream of single targets: their difference over the interval between
+  // arrivals; a target after a long silence (over 3 intervals) starts from rest.
+  const double interval = now - held_pose_time_;
+  const bool streaming = held_pose_time_ >= 0.0 && interval > 0.0 &&
+                         (held_interval_ <= 0.0 || interval <= 3.0 * held_interval_);
+  if (streaming) {
+    targets_.reference_twist << (pose.translation - held_pose_previous_.translation) / interval,
+        so3Log(pose.rotation * held_pose_previous_.rotation.transpose()) / interval;
+    targets_.has_reference_motion = true;
+  } else {
+    targets_.reference_twist.setZero();
+    targets_.has_reference_motion = false;
+  }
+  targets_.reference_acceleration.setZero();
+  targets_.reference_qd.resize(0);
+  held_interval_ = held_pose_time_ >= 0.0 ? interval : 0.0;
+  held_pose_previous_ = pose;
+  held_pose_time_ = now;
 }
 
 void ControlLoop::checkGripperReading(FaultEvent event) noexcept {
@@ -465,6 +661,7 @@ void ControlLoop::tick(std::uint64_t index, std::int64_t latency_ns, std::int64_
     if (law_.setParameters(parameters_in_.read())) {
       ++stats_.parameter_swaps;
       max_delta_tau_ = law_.maxDeltaTau();
+      takeTrajectorySettings();
       flags |= kLoopFlagParameters;
     } else {
       ++stats_.parameter_rejections;
@@ -515,6 +712,7 @@ void ControlLoop::tick(std::uint64_t index, std::int64_t latency_ns, std::int64_
       enterFault(event);
     } else {
       tau_cmd_ = output->tau;
+      law_reference_pose_ = output->reference_pose;
     }
   }
   // A stall: the torque of the last tick was held for longer than the limit with nobody
@@ -596,6 +794,8 @@ void ControlLoop::tick(std::uint64_t index, std::int64_t latency_ns, std::int64_
   copyVector(backend_state_.tau_measured, r.tau, n);
   copyVector(tau_cmd_, r.tau_cmd, n);
   copyPose(targets_.pose, r.target_position, r.target_quaternion);
+  for (int i = 0; i < 6; ++i)
+    r.reference_twist[i] = targets_.has_reference_motion ? targets_.reference_twist[i] : 0.0;
   for (int i = 0; i < 6; ++i)
     r.external_wrench[i] = backend_state_.has_wrench ? backend_state_.wrench[i] : 0.0;
   if (backend_state_.q.allFinite()) {

@@ -25,4 +25,8 @@ const control::ControllerOutput& ControllerLaw::update(const control::RobotState
   return controller_.update(state, targets, dt);
 }
 
+const control::ControllerParameters* ControllerLaw::parameters() const noexcept {
+  return controller_.configured() ? &controller_.parameters() : nullptr;
+}
+
 }  // namespace crisp::loop

@@ -1,5 +1,6 @@
 #include "crisp/loop/target_publisher.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "crisp/control/controller.hpp"
@@ -62,6 +63,19 @@ bool TargetPublisher::publishGripper(const control::GripperCommand& command) noe
   return true;
 }
 
+bool TargetPublisher::publishTrajectory(const TargetTrajectory& trajectory) noexcept {
+  if (!trajectory_ || trajectory.size < 1 || trajectory.size > kMaxTrajectoryPoints) return false;
+  // The points in use only: a full trajectory is tens of kilobytes.
+  TargetTrajectory& slot = trajectory_->back();
+  slot.space = trajectory.space;
+  slot.has_stamp = trajectory.has_stamp;
+  slot.stamp = trajectory.stamp;
+  slot.size = trajectory.size;
+  std::copy_n(trajectory.points.begin(), trajectory.size, slot.points.begin());
+  trajectory_->publish();
+  return true;
+}
+
 TargetKinds TargetPublisher::kinds() const noexcept {
   TargetKinds kinds;
   if (pose_) kinds = kinds | TargetKind::kPose;
@@ -69,6 +83,7 @@ TargetKinds TargetPublisher::kinds() const noexcept {
   if (wrench_) kinds = kinds | TargetKind::kWrench;
   if (stiffness_) kinds = kinds | TargetKind::kStiffness;
   if (gripper_) kinds = kinds | TargetKind::kGripper;
+  if (trajectory_) kinds = kinds | TargetKind::kTrajectory;
   return kinds;
 }
 

@@ -14,6 +14,8 @@ const char* targetKindName(TargetKind kind) noexcept {
       return "stiffness";
     case TargetKind::kGripper:
       return "gripper";
+    case TargetKind::kTrajectory:
+      return "trajectory";
   }
   return "unknown";
 }

@@ -255,7 +255,7 @@ struct RobotBridge::Impl {
   std::optional<Reader<WrenchStampedMsg>> target_wrench;
   std::optional<Reader<Float64MultiArrayMsg>> target_stiffness;
   std::optional<Reader<Float64MultiArrayMsg>> target_gripper;  // a gripper and its kind claimed
-  std::array<int, loop::kTargetKinds> statistics_index{-1, -1, -1, -1, -1};
+  std::array<int, loop::kTargetKinds> statistics_index{-1, -1, -1, -1, -1, -1};
   // Parameter requests (config.parameter_requests' kinds) and their answers.
   std::optional<Reader<StringMsg>> load_parameters, switch_preset, set_parameters;
   std::optional<Writer<StringMsg>> parameter_result;

@@ -47,8 +47,7 @@ Vector3d so3Log(const Matrix3d& rotation) {
   return theta * axis.normalized();
 }
 
-namespace {
-// Left Jacobian of SO(3) and its inverse, for the translation part of SE(3).
+// Left Jacobian of SO(3) and its inverse (the translation part of SE(3), a turning reference).
 Matrix3d so3LeftJacobian(const Vector3d& w) {
   const double theta2 = w.squaredNorm();
   const double theta = std::sqrt(theta2);
@@ -76,7 +75,6 @@ Matrix3d so3LeftJacobianInverse(const Vector3d& w) {
   const Matrix3d k = skew(w);
   return Matrix3d::Identity() - 0.5 * k + d * k * k;
 }
-}  // namespace
 
 Transform se3Exp(const Vector6& twist) {
   const Vector3d v = twist.head<3>();

@@ -8,6 +8,7 @@
 #include "crisp/algorithms/algorithms.hpp"
 #include "crisp/control/friction_model.hpp"
 #include "feedback.hpp"
+#include "feedforward.hpp"
 #include "filters.hpp"
 #include "gains.hpp"
 #include "joint_limit_barrier.hpp"
@@ -79,6 +80,7 @@ struct Controller::Impl {
     output.flags = kFlagNone;
     output.end_effector_pose = data.frame_pose;
     output.filtered_target = target_filter.pose();
+    output.reference_pose = target_filter.pose();
     output.q_reference = q_reference;
     output.pose_error.setZero();
     output.pose_error_unclipped.setZero();
@@ -93,7 +95,10 @@ struct Controller::Impl {
     return finiteTransform(t.pose) && validJointVector(t.q, n, true) &&
            validJointVector(t.qd, n, true) && t.wrench.allFinite() &&
            (!t.has_stiffness || stiffnessTargetAccepted(t.stiffness)) &&
-           validJointVector(t.feedback_torque, n, true) && t.feedback_wrench.allFinite();
+           validJointVector(t.feedback_torque, n, true) && t.feedback_wrench.allFinite() &&
+           (!t.has_reference_motion ||
+            (t.reference_twist.allFinite() && t.reference_acceleration.allFinite() &&
+             validJointVector(t.reference_qd, n, true)));
   }
 
   // The control law at the filtered state (q, qd) towards `target`; fills output.terms,
@@ -128,16 +133,29 @@ struct Controller::Impl {
     output.pose_error_unclipped = error;
     if (p.task.limit_error && clipError(p.task.error_clip, error)) flags |= kFlagErrorClipped;
     output.pose_error = error;
+    // With feed-forward the damping acts on the velocity error (v - v_ref); without, v_ref is 0
+    // and this is the paper's law to the bit.
+    const bool feedforward = p.feedforward.enabled && targets.has_reference_motion;
+    TaskReferenceMotion reference;
+    if (feedforward) {
+      reference = taskReferenceMotion(frame, pose.rotation, targets.reference_twist,
+                                      targets.reference_acceleration);
+    }
     const Vector6 twist = jacobian * qd;
-    const Vector6 wrench = impedanceWrench(task_gains.stiffness, task_gains.damping, error, twist);
+    const Vector6 wrench = impedanceWrench(task_gains.stiffness, task_gains.damping, error,
+                                           feedforward ? Vector6(twist - reference.twist) : twist);
     if (p.use_operational_space) {
-      operationalSpaceTorque(jacobian, inertia.lambda, wrench, terms.task);
+      operationalSpaceTorque(jacobian, inertia.lambda,
+                             feedforward ? Vector6(wrench + reference.acceleration) : wrench,
+                             terms.task);
     } else {
       cartesianImpedanceTorque(jacobian, wrench, terms.task);
     }
 
     // Nullspace: secondary joint impedance towards the reference, projected, bounded by max_tau.
-    const VectorX& qd_target = targets.qd.size() == n ? targets.qd : zero;
+    const VectorX& qd_target = feedforward && targets.reference_qd.size() == n
+                                   ? targets.reference_qd
+                                   : (targets.qd.size() == n ? targets.qd : zero);
     secondaryTorque(nullspace_gains.stiffness, nullspace_gains.damping, q_reference, q, qd_target,
                     qd, secondary);
     if (!projectNullspace(p.nullspace.projector, jacobian, &inertia, p.nullspace.regularization,
@@ -210,7 +228,12 @@ struct Controller::Impl {
     blendGains(configured_nullspace_gains, p.filter.gains, nullspace_gains);
 
     // The target the task law tracks: filtered, then displaced by the admittance.
-    const Transform& filtered = target_filter.update(targets.pose, p.filter.target_pose);
+    // A trajectory's reference is smooth already: tracked as it is (the filter restarts there).
+    if (targets.smooth_reference) target_filter.reset(targets.pose);
+    const Transform& filtered = targets.smooth_reference
+                                    ? target_filter.pose()
+                                    : target_filter.update(targets.pose, p.filter.target_pose);
+    output.reference_pose = filtered;
     Transform target = filtered;
     if (p.admittance.enabled) {
       const Vector6 measured = state.has_wrench ? state.wrench : Vector6::Zero();
@@ -268,6 +291,7 @@ struct Controller::Impl {
     target_filter.reset(targets.pose);
     started = true;
     output.filtered_target = target_filter.pose();
+    output.reference_pose = target_filter.pose();
     output.q_reference = q_reference;
     VectorX tau;
     std::uint32_t flags = evaluateLaw(targets, target_filter.pose(), tau);

@@ -191,6 +191,10 @@ void validateParameters(const ControllerParameters& p, const Model& model) {
   checkScalar("filter.output_torque", p.filter.output_torque, 0.0, 1.0, true);
   checkFilter("crisp.gain_filter", p.filter.gains);
 
+  checkScalar("crisp.trajectory.min_lead", p.trajectory.min_lead, 0.0, 1.0);
+  checkScalar("crisp.trajectory.max_acceleration", p.trajectory.max_acceleration, 0.0, 1000.0,
+              true);
+
   checkFinite("max_delta_tau", p.max_delta_tau);
   if (p.torque_limit.size() > 0) {
     if (p.torque_limit.size() == n) {

@@ -115,6 +115,21 @@ std::vector<std::string> parameterDifferences(const ControllerParameters& a,
   fields.emplace_back("crisp.operational_space_inverse", [](auto& x, auto& y) {
     return x.operational_space_inverse == y.operational_space_inverse;
   });
+  fields.emplace_back("crisp.feedforward.enabled", [](auto& x, auto& y) {
+    return x.feedforward.enabled == y.feedforward.enabled;
+  });
+  fields.emplace_back("crisp.feedforward.held_target_velocity", [](auto& x, auto& y) {
+    return x.feedforward.held_target_velocity == y.feedforward.held_target_velocity;
+  });
+  fields.emplace_back("crisp.trajectory.interpolate_timed_targets", [](auto& x, auto& y) {
+    return x.trajectory.interpolate_timed_targets == y.trajectory.interpolate_timed_targets;
+  });
+  fields.emplace_back("crisp.trajectory.min_lead", [](auto& x, auto& y) {
+    return x.trajectory.min_lead == y.trajectory.min_lead;
+  });
+  fields.emplace_back("crisp.trajectory.max_acceleration", [](auto& x, auto& y) {
+    return x.trajectory.max_acceleration == y.trajectory.max_acceleration;
+  });
   fields.emplace_back("variable_max_stiffness.cross", [](auto& x, auto& y) {
     return x.variable_max_stiffness.max_cross == y.variable_max_stiffness.max_cross;
   });

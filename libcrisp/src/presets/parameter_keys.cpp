@@ -498,6 +498,21 @@ std::vector<KeySpec> buildKeyTable() {
                          {"regularized", TaskInertiaInverse::kRegularized}});
                   }});
 
+  keys.push_back(flag("crisp.feedforward.enabled",
+                      [](ControllerParameters& p) -> bool& { return p.feedforward.enabled; }));
+  keys.push_back(
+      flag("crisp.feedforward.held_target_velocity",
+           [](ControllerParameters& p) -> bool& { return p.feedforward.held_target_velocity; }));
+  keys.push_back(flag(
+      "crisp.trajectory.interpolate_timed_targets",
+      [](ControllerParameters& p) -> bool& { return p.trajectory.interpolate_timed_targets; }));
+  keys.push_back(number("crisp.trajectory.min_lead", Range{0, 1, false, "s"},
+                        [](ControllerParameters& p) -> double& { return p.trajectory.min_lead; }));
+  keys.push_back(
+      number("crisp.trajectory.max_acceleration",
+             Range{0, 1000, true, "m/s^2 for the position, rad/s^2 for the rotation and joints"},
+             [](ControllerParameters& p) -> double& { return p.trajectory.max_acceleration; }));
+
   keys.push_back(
       flag("limit_torques", [](ControllerParameters& p) -> bool& { return p.limit_torques; }));
   keys.push_back(number("max_delta_tau", Range{-kInf, kInf, false, "Nm per tick; <= 0: no limit"},

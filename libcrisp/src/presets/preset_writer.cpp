@@ -129,6 +129,14 @@ std::string presetYaml(const ControllerParameters& p, const Model& model) {
               ? "regularized"
               : "damped_pseudo_inverse")
       << "\n";
+  out << "  feedforward:\n";
+  out << "    enabled: " << boolean(p.feedforward.enabled) << "\n";
+  out << "    held_target_velocity: " << boolean(p.feedforward.held_target_velocity) << "\n";
+  out << "  trajectory:\n";
+  out << "    interpolate_timed_targets: " << boolean(p.trajectory.interpolate_timed_targets)
+      << "\n";
+  out << "    min_lead: " << number(p.trajectory.min_lead) << "\n";
+  out << "    max_acceleration: " << number(p.trajectory.max_acceleration) << "\n";
   out << "admittance:\n";
   out << "  enabled: " << boolean(p.admittance.enabled) << "\n";
   for (int i = 0; i < 6; ++i)

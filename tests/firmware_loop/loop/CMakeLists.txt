@@ -49,3 +49,11 @@ target_link_libraries(test_coriolis_end_to_end PRIVATE crisp::loop crisp::preset
 # joint-velocity fault, refused targets and parameter changes.
 crisp_add_test(test_hard_limits test_hard_limits.cpp)
 target_link_libraries(test_hard_limits PRIVATE crisp::loop crisp::presets)
+
+# The reference through target trajectories (action chunks) and their checks.
+crisp_add_test(test_reference_trajectory test_reference_trajectory.cpp)
+target_link_libraries(test_reference_trajectory PRIVATE crisp::loop)
+
+# Trajectories end to end: chunks, feed-forward, interpolated scripts, the watchdog after them.
+crisp_add_test(test_loop_trajectory test_loop_trajectory.cpp)
+target_link_libraries(test_loop_trajectory PRIVATE crisp::loop crisp::presets)

@@ -157,6 +157,73 @@ TEST(LoopAllocation, TwelveThousandTicksOfControllerAndMujocoPlantAllocateNothin
   EXPECT_EQ(crisp::test::countedAllocations() - before, 0);
 }
 
+// Trajectories: a policy's chunks, a joint trajectory, a stale and a refused one published from
+// the loop thread, the hold after the last point and the watchdog after it, then single pose
+// targets with an estimated velocity; feed-forward on, under operational space.
+TEST(LoopAllocation, TenThousandTicksOfTrajectoriesAllocateNothing) {
+  test::SimLoop sim("operational_space");
+  control::ControllerParameters p = sim.preset.parameters;
+  p.feedforward.enabled = true;
+  p.feedforward.held_target_velocity = true;
+  sim.controller.setParameters(p);
+  sim.config.max_ticks = 10000;
+  sim.config.log_capacity = 1024;
+  sim.config.wait_for_log_space = false;
+  sim.config.on_ticks_begin = crisp::test::beginCountingOnThisThread;
+  sim.config.on_ticks_end = crisp::test::endCountingOnThisThread;
+  // The chunks are built before the run; the loop thread only publishes them.
+  ChunkPolicyOptions chunks;
+  chunks.duration_s = 4.0;
+  const TargetSchedule chunk_schedule = demoChunkSchedule("figure-eight", sim.homePose(), chunks);
+  ControlLoop loop(sim.model, *sim.backend, *sim.law, sim.config);
+  TargetPublisher writer = loop.claimTargets(
+      "test", TargetKinds(TargetKind::kJoint) | TargetKind::kPose | TargetKind::kTrajectory);
+  TargetTrajectory joints;
+  joints.space = TrajectorySpace::kJoint;
+  joints.has_stamp = true;
+  joints.stamp = 4.2;
+  joints.size = 3;
+  for (int i = 0; i < 3; ++i) {
+    joints.points[static_cast<std::size_t>(i)].t = 0.2 * (i + 1);
+    joints.points[static_cast<std::size_t>(i)].q = test::fr3Home();
+    joints.points[static_cast<std::size_t>(i)].q[0] += 0.05 * i;
+  }
+  TargetTrajectory stale = joints;
+  stale.stamp = 4.0;
+  TargetTrajectory bad = joints;
+  bad.stamp = 4.3;
+  bad.points[1].t = -1.0;
+  std::size_t next_chunk = 0;
+  const std::vector<ScheduledTarget>& arrivals = chunk_schedule.samples();
+  sim.backend->on_read = [&](long tick, BackendState&) {
+    const double t = static_cast<double>(tick) * 1e-3;
+    while (next_chunk < arrivals.size() && arrivals[next_chunk].t <= t)
+      writer.publishTrajectory(*arrivals[next_chunk++].trajectory);
+    if (tick == 4200) writer.publishTrajectory(joints);
+    if (tick == 4300) writer.publishTrajectory(stale);
+    if (tick == 4400) writer.publishTrajectory(bad);
+    // Then single pose targets streaming at 50 Hz (the velocity estimate), then silence.
+    if (tick > 5500 && tick < 7000 && tick % 20 == 0) {
+      Transform pose = sim.homePose();
+      pose.translation.y() += 1e-5 * static_cast<double>(tick - 5500);
+      writer.publishPose(pose);
+    }
+    if (tick == 7500) writer.publishJoint({test::fr3Home(), VectorX::Zero(7)});
+  };
+  const long before = crisp::test::countedAllocations();
+  loop.start();
+  loop.join();
+  const LoopStatistics& s = loop.statistics();
+  EXPECT_EQ(s.ticks, 10000u);
+  EXPECT_GT(s.trajectory_points_skipped, 0u);
+  EXPECT_GE(s.targets_received[static_cast<int>(TargetKind::kTrajectory)], 30u);
+  EXPECT_EQ(s.trajectories_stale, 1u);
+  EXPECT_EQ(s.trajectories_refused, 1u);
+  EXPECT_GE(s.watchdog_events[static_cast<int>(TargetKind::kTrajectory)], 1u);
+  EXPECT_FALSE(s.faulted());
+  EXPECT_EQ(crisp::test::countedAllocations() - before, 0);
+}
+
 // The hard layer clamping torque and step on every tick, in control and in the safe state
 // its velocity fault puts the loop into.
 TEST(LoopAllocation, TheHardLayerClampingEveryTickAndItsVelocityFaultAllocateNothing) {

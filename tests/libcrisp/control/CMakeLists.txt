@@ -36,3 +36,8 @@ target_compile_definitions(test_original_law_vectors
 crisp_add_test(test_gripper test_gripper.cpp)
 target_link_libraries(test_gripper PRIVATE crisp::control)
 target_include_directories(test_gripper PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+
+# crisp.feedforward: the reference motion of a trajectory in the law.
+crisp_add_test(test_feedforward test_feedforward.cpp)
+target_link_libraries(test_feedforward PRIVATE crisp::control)
+target_include_directories(test_feedforward PRIVATE ${CMAKE_SOURCE_DIR}/tests)

@@ -19,6 +19,9 @@ class ControlLaw {
   virtual const control::ControllerOutput& update(const control::RobotState& state,
                                                   const control::Targets& targets,
                                                   double dt) noexcept = 0;
+  // The active parameters, where the loop takes how to follow trajectories (trajectory.*,
+  // feedforward.held_target_velocity); nullptr (a test double): the defaults.
+  virtual const control::ControllerParameters* parameters() const noexcept { return nullptr; }
 };
 
 // The CRISP controller as the loop's control law.
@@ -31,6 +34,7 @@ class ControllerLaw final : public ControlLaw {
   const control::ControllerOutput& update(const control::RobotState& state,
                                           const control::Targets& targets,
                                           double dt) noexcept override;
+  const control::ControllerParameters* parameters() const noexcept override;
 
  private:
   control::Controller& controller_;

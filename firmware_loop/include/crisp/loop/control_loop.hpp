@@ -4,7 +4,8 @@
 // and parameters, runs the safety stage and writes the torque.
 //
 // Crossings, all lock-free and single-writer:
-//   in:  pose, joint, wrench, stiffness and gripper target mailboxes and a parameter mailbox
+//   in:  pose, joint, wrench, stiffness, gripper and trajectory target mailboxes and a parameter
+//        mailbox
 //        (triple buffers: the loop takes the newest value at a tick boundary, never waits);
 //   out: a state mailbox (seqlock, any number of readers) and an SPSC ring of TickRecords
 //        for a log writer (full ring: counted, never waited for).
@@ -30,6 +31,7 @@
 #include "crisp/loop/loop_statistics.hpp"
 #include "crisp/loop/parameter_publisher.hpp"
 #include "crisp/loop/realtime.hpp"
+#include "crisp/loop/reference_trajectory.hpp"
 #include "crisp/loop/safety.hpp"
 #include "crisp/loop/sample_clock.hpp"
 #include "crisp/loop/seqlock.hpp"
@@ -144,6 +146,14 @@ class ControlLoop {
   void tick(std::uint64_t index, std::int64_t latency_ns, std::int64_t lateness_ns,
             std::int64_t wake_ns, bool overrun) noexcept;
   void takeTargets(double now, std::uint32_t& flags) noexcept;
+  void publishScript(const ScheduledTarget& sample, double now) noexcept;
+  // Trajectories: a new one starts from the reference in force now; each tick, the reference
+  // becomes the targets (and the gripper's command), or a held pose its velocity estimate.
+  void startTrajectory(const TargetTrajectory& trajectory, double now) noexcept;
+  void followReference(double now, std::uint32_t& flags) noexcept;
+  void estimateHeldVelocity(const Transform& pose, double now) noexcept;
+  // How to follow trajectories, from the law's active parameters.
+  void takeTrajectorySettings() noexcept;
   void enterFault(const FaultEvent& event) noexcept;
   const Transform& measuredPose(const VectorX& q) noexcept;
   // The gripper's stages of a tick: its reading checked with the arm's state (a fault puts
@@ -166,6 +176,7 @@ class ControlLoop {
   TripleBuffer<Vector6> wrench_in_{"wrench targets"};
   TripleBuffer<Matrix6> stiffness_in_{"stiffness targets"};
   TripleBuffer<control::GripperCommand> gripper_in_{"gripper targets"};
+  TripleBuffer<TargetTrajectory> trajectory_in_{"trajectory targets"};
   TripleBuffer<control::ControllerParameters> parameters_in_{"controller parameters"};
   Seqlock<TickRecord> state_;
   std::unique_ptr<SpscRing<TickRecord>> ring_;
@@ -196,6 +207,21 @@ class ControlLoop {
   bool schedule_gripper_sent_ = false;
   control::GripperCommand schedule_gripper_;  // the script's last published
   bool joint_target_given_ = false;
+  // Trajectories.
+  ReferenceTrajectory reference_;
+  ReferenceState reference_state_;
+  ReferenceLimits reference_limits_;
+  bool interpolate_schedule_ = false;
+  bool estimate_held_velocity_ = false;
+  bool trajectory_switched_ = false;  // a trajectory started at this tick
+  double reference_stamp_ = 0.0;      // the stamp (or arrival) of the one in force
+  Transform law_reference_pose_;      // the law's filtered target at the last tick
+  Vector6 previous_reference_twist_ = Vector6::Zero();
+  Transform held_pose_previous_;      // the single pose target before the newest
+  double held_pose_time_ = -1.0;      // the newest's arrival (s; < 0: none yet)
+  double held_interval_ = 0.0;        // between the last two arrivals
+  double trajectory_gripper_ = -1.0;  // the opening a trajectory commanded last (m)
+  std::unique_ptr<TargetTrajectory> script_trajectory_;  // an interpolated script's window
   double max_delta_tau_ = 0.0;
   int backend_not_ok_run_ = 0;
   bool faulted_ = false;

@@ -71,6 +71,15 @@ struct LoopStatistics {
   // limit, or a step beyond its torque-rate limit.
   std::uint64_t hard_torque_clamped_ticks = 0;
   std::uint64_t hard_rate_clamped_ticks = 0;
+  // Trajectories (targets_received[kTrajectory] counts those taken): refused by the loop's own
+  // check (a writer should have refused them first), stale, points passed over at their arrival
+  // (past, or nearer than crisp.trajectory.min_lead), and the largest change of the reference
+  // velocity over the tick of a switch (m/s; the reference is continuous, so this is its
+  // acceleration times one period).
+  std::uint64_t trajectories_refused = 0;
+  std::uint64_t trajectories_stale = 0;  // stamped before the one in force: dropped
+  std::uint64_t trajectory_points_skipped = 0;
+  double reference_velocity_jump_max = 0.0;
   TrackingStatistics tracking;
 
   bool faulted() const noexcept { return fault_count > 0; }

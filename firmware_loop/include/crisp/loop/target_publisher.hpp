@@ -10,6 +10,7 @@
 #include "crisp/loop/joint_target.hpp"
 #include "crisp/loop/mailbox_writer.hpp"
 #include "crisp/loop/target_kinds.hpp"
+#include "crisp/loop/target_trajectory.hpp"
 #include "crisp/model/types.hpp"
 
 namespace crisp::loop {
@@ -35,6 +36,10 @@ class TargetPublisher {
   // last two <= 0 for the gripper's defaults); refused if not finite. The loop clamps it to
   // the gripper's range and limits.
   bool publishGripper(const control::GripperCommand& command) noexcept;
+  // A target trajectory; refused when its size is outside 1..kMaxTrajectoryPoints. The loop
+  // checks the rest (trajectoryUsable) and counts what it refuses; writers check first with
+  // trajectoryProblem() to tell their user why.
+  bool publishTrajectory(const TargetTrajectory& trajectory) noexcept;
 
   TargetKinds kinds() const noexcept;
 
@@ -48,6 +53,7 @@ class TargetPublisher {
   std::optional<MailboxWriter<Vector6>> wrench_;
   std::optional<MailboxWriter<Matrix6>> stiffness_;
   std::optional<MailboxWriter<control::GripperCommand>> gripper_;
+  std::optional<MailboxWriter<TargetTrajectory>> trajectory_;
 };
 
 }  // namespace crisp::loop

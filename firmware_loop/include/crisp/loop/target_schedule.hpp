@@ -4,12 +4,14 @@
 // publishes it when it changes, as the writer of the kinds() it holds; a script is never
 // silent, so the watchdog does not apply to it.
 #include <cstddef>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "crisp/control/gripper.hpp"
 #include "crisp/loop/target_kinds.hpp"
+#include "crisp/loop/target_trajectory.hpp"
 #include "crisp/model/model.hpp"
 
 namespace crisp::loop {
@@ -30,6 +32,9 @@ struct ScheduledTarget {
   // slower than the samples still gets it. Published when it changes.
   bool has_gripper = false;
   control::GripperCommand gripper;
+  // A trajectory delivered at t (a scripted policy's chunk; its stamp on the schedule's clock,
+  // shifted by each repeat); checked with trajectoryProblem() by whoever builds the schedule.
+  std::shared_ptr<const TargetTrajectory> trajectory;
 
   // A pose target at t and nothing else.
   static ScheduledTarget poseAt(double t, const Transform& pose) {
@@ -51,18 +56,26 @@ class TargetSchedule {
   // first. cursor is the caller's position (start at 0), so that lookups at increasing
   // times cost O(1).
   const ScheduledTarget* at(double t, std::size_t& cursor) const noexcept;
+  // The samples from the one at `cursor` (as at() left it for time t) on, as a trajectory of
+  // up to kMaxTrajectoryPoints points stamped at that sample's time on the loop's clock
+  // (repeating schedules wrap into the next period): joint targets when the schedule has them,
+  // else poses (the gripper commands stay the samples'). False when none has (nothing to
+  // follow).
+  bool window(double t, std::size_t cursor, TargetTrajectory& out) const noexcept;
 
   const std::vector<ScheduledTarget>& samples() const { return samples_; }
   double repeatPeriod() const { return repeat_period_; }
   bool empty() const { return samples_.empty(); }
   bool hasJointTargets() const;
-  TargetKinds kinds() const;  // what its samples write: pose, joint, gripper; none when empty
+  // What its samples write: pose, joint, gripper, trajectory; none when empty.
+  TargetKinds kinds() const;
   // The end of the script (last sample time), or 0 when it repeats.
   double lastTime() const;
 
  private:
   std::vector<ScheduledTarget> samples_;
   double repeat_period_ = 0.0;
+  bool has_joint_ = false;
 };
 
 // The CSV of timed targets: header `t,x,y,z,qx,qy,qz,qw` (poses in the base frame, unit
@@ -86,5 +99,24 @@ TargetSchedule parseTargetCsv(const std::string& text, const std::string& source
 // every 6 s).
 TargetSchedule demoSchedule(const std::string& name, const Transform& start, double rate_hz);
 std::vector<std::string> demoNames();
+// The continuous path of "figure-eight" or "circle" at time t (s): what demoSchedule samples.
+// Throws TargetError for another name.
+Transform demoPathPose(const std::string& name, const Transform& start, double t);
+
+// A policy's action chunks along a demo path, as a diffusion policy sends them: every
+// 1/rate_hz s an observation is taken (the stamp), `points` poses point_dt apart are computed
+// from it (the path from the stamp on), and the chunk arrives `latency` later, uniform in
+// [latency_min_s, latency_max_s] (seeded). Samples at the arrivals, up to duration_s.
+struct ChunkPolicyOptions {
+  double rate_hz = 10.0;
+  int points = 16;
+  double point_dt = 0.1;
+  double latency_min_s = 0.05;
+  double latency_max_s = 0.15;
+  unsigned seed = 1;
+  double duration_s = 16.0;
+};
+TargetSchedule demoChunkSchedule(const std::string& name, const Transform& start,
+                                 const ChunkPolicyOptions& options);
 
 }  // namespace crisp::loop

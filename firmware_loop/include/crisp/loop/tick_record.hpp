@@ -21,6 +21,8 @@ enum LoopFlag : std::uint32_t {
   kLoopFlagHardLimit = 1u << 25,          // the hard layer clamped the torque or its step
   kLoopFlagGripper = 1u << 26,            // the robot has a gripper: the gripper_* fields hold
   kLoopFlagObject = 1u << 27,             // the backend sees an object: object_* hold its pose
+  kLoopFlagTrajectory = 1u << 28,  // the target is a trajectory's reference (reference_twist)
+  kLoopFlagWatchdogTrajectory = 1u << 29,  // trajectory over and silent: holding the measured
 };
 
 struct TickRecord {
@@ -34,6 +36,9 @@ struct TickRecord {
   double tau_cmd[kMaxDof] = {};  // commanded joint torque (written to the backend)
   double target_position[3] = {};
   double target_quaternion[4] = {0, 0, 0, 1};  // x y z w
+  // The target's velocity (linear, angular; base axes): a trajectory's reference twist, or the
+  // held target's estimate (crisp.feedforward.held_target_velocity); else 0.
+  double reference_twist[6] = {};
   double ee_position[3] = {};
   double ee_quaternion[4] = {0, 0, 0, 1};
   double external_wrench[6] = {};  // at the end effector, base axes (F/T or estimate; else 0)

@@ -3,20 +3,21 @@
 // timeout goes stale once; the loop then holds what was measured at that moment (the
 // pose, the joint position) or drops the target (wrench, stiffness) until a fresh one
 // arrives. A silent gripper target is held as it is (letting go of an object because a
-// policy paused would drop it). A kind never received, or with a timeout <= 0, never goes stale.
+// policy paused would drop it). A trajectory is fresh until its last point's time; then it is
+// a held target like the others. A kind never received, or with a timeout <= 0, never goes stale.
 #include <array>
 #include <cstdint>
 
 namespace crisp::loop {
 
-enum class TargetKind : std::uint8_t { kPose, kJoint, kWrench, kStiffness, kGripper };
-inline constexpr int kTargetKinds = 5;
-// "pose", "joint", "wrench", "stiffness", "gripper"
+enum class TargetKind : std::uint8_t { kPose, kJoint, kWrench, kStiffness, kGripper, kTrajectory };
+inline constexpr int kTargetKinds = 6;
+// "pose", "joint", "wrench", "stiffness", "gripper", "trajectory"
 const char* targetKindName(TargetKind kind) noexcept;
 
 struct WatchdogConfig {
   // Seconds of silence per kind (indexed by TargetKind) before the hold; <= 0: never.
-  std::array<double, kTargetKinds> timeout_s = {0.5, 0.5, 0.2, 0.5, 0.5};
+  std::array<double, kTargetKinds> timeout_s = {0.5, 0.5, 0.2, 0.5, 0.5, 0.5};
 };
 
 class Watchdog {

@@ -48,6 +48,16 @@ struct Targets {
   // or wrench (in the task frame, like wrench).
   VectorX feedback_torque;
   Vector6 feedback_wrench = Vector6::Zero();
+  // The pose comes from an interpolated trajectory: it is smooth already, so it is tracked as
+  // it is (no filter.target_pose; the filter restarts from it when single targets return).
+  bool smooth_reference = false;
+  // The reference motion (crisp.feedforward): the pose target's twist and acceleration
+  // (linear, angular; base axes, at the end-effector origin) and a joint trajectory's joint
+  // velocity (empty: none). Used by the law only with crisp.feedforward.enabled.
+  bool has_reference_motion = false;
+  Vector6 reference_twist = Vector6::Zero();
+  Vector6 reference_acceleration = Vector6::Zero();
+  VectorX reference_qd;
 };
 
 // Why a tick's output is not the control law's.
@@ -80,8 +90,9 @@ struct ControllerOutput {
   Vector6 pose_error = Vector6::Zero();            // task error after clipping (task frame)
   Vector6 pose_error_unclipped = Vector6::Zero();  // before the clip
   Transform end_effector_pose;                     // measured, base frame
-  Transform filtered_target;                       // the target the task law tracked this tick
-  VectorX q_reference;  // the nullspace reference (filter.q_ref) this tick
+  Transform filtered_target;  // the target the task law tracked this tick (after the admittance)
+  Transform reference_pose;   // the target after filter.target_pose, before the admittance
+  VectorX q_reference;        // the nullspace reference (filter.q_ref) this tick
   std::uint32_t flags = kFlagNone;
   ControllerTerms terms;
 };

@@ -109,6 +109,33 @@ struct FeedbackParameters {
   double max_torque = 10.0;                // feedback.max_tau (Nm, per joint clamp)
 };
 
+// crisp's extension for target trajectories (action chunks; crisp-presets(5)). Off by default:
+// the paper's law, which knows no target velocity.
+struct FeedForwardParameters {
+  // crisp.feedforward.enabled: the reference motion of a trajectory enters the law: the task
+  // damping acts on the velocity error, Kd (v_ref - v) instead of -Kd v, operational space adds
+  // the reference acceleration, Lambda (a_ref + Kp e + Kd (v_ref - v)), and the nullspace the
+  // joint reference velocity of a joint trajectory.
+  bool enabled = false;
+  // crisp.feedforward.held_target_velocity: single (held) pose targets get a velocity
+  // estimate from their arrivals (their difference over the interval), used as v_ref.
+  bool held_target_velocity = false;
+};
+
+// How the loop turns target trajectories into the law's reference (crisp.trajectory.*).
+struct TrajectoryParameters {
+  // crisp.trajectory.interpolate_timed_targets: a timed script (a target CSV) is followed as a
+  // trajectory through its samples (continuous position and velocity) instead of held.
+  bool interpolate_timed_targets = false;
+  // crisp.trajectory.min_lead (s): at a switch the new reference heads first for a point at
+  // least this far ahead (nearer points are passed over), which bounds its acceleration.
+  double min_lead = 0.05;
+  // crisp.trajectory.max_acceleration (m/s^2 for the position, rad/s^2 for the rotation and
+  // joints): the segment from the switch to the first point is lengthened (further points
+  // taken) until its acceleration is within this bound.
+  double max_acceleration = 10.0;
+};
+
 struct ControllerParameters {
   TaskParameters task;
   bool use_operational_space = false;  // use_operational_space
@@ -136,6 +163,8 @@ struct ControllerParameters {
   VariableStiffnessParameters variable_max_stiffness;
   AdmittanceParameters admittance;
   FeedbackParameters feedback;
+  FeedForwardParameters feedforward;
+  TrajectoryParameters trajectory;
 };
 
 }  // namespace crisp::control
