@@ -38,6 +38,10 @@ void addInfoCommand(CLI::App& app, int& exit_code) {
     }
     nlohmann::json frames = nlohmann::json::array();
     for (const Frame& frame : model.frames) frames.push_back(frame.name);
+    nlohmann::json cameras = nlohmann::json::array();
+    for (const session::CameraDescription& c : robot.cameras)
+      cameras.push_back(
+          {{"name", c.name}, {"width", c.width}, {"height", c.height}, {"fps", c.fps}});
     if (options->json) {
       printJson({{"robot", robot.name},
                  {"description", robot.description},
@@ -52,7 +56,8 @@ void addInfoCommand(CLI::App& app, int& exit_code) {
                  {"home", robot.home},
                  {"joints", joints},
                  {"locked_joints", model.locked_joints},
-                 {"frames", frames}});
+                 {"frames", frames},
+                 {"cameras", cameras}});
       exit_code = 0;
       return;
     }
@@ -81,6 +86,12 @@ void addInfoCommand(CLI::App& app, int& exit_code) {
     std::vector<std::string> names;
     for (const Frame& frame : model.frames) names.push_back(frame.name);
     fmt::print("\n  frames: {}\n", fmt::join(names, ", "));
+    if (!robot.cameras.empty()) {
+      std::vector<std::string> listed;
+      for (const session::CameraDescription& c : robot.cameras)
+        listed.push_back(fmt::format("{} {}x{} at {:g} fps", c.name, c.width, c.height, c.fps));
+      fmt::print("\n  cameras (--camera NAME[:WIDTHxHEIGHT]): {}\n", fmt::join(listed, ", "));
+    }
     exit_code = 0;
   });
 }

@@ -26,6 +26,16 @@ void addRecordingOptions(CLI::App& command, session::RecordingOptions& options) 
       .add_option("--episodes", options.episodes,
                   "With --episode-length: stop the run after this many episodes")
       ->needs(directory);
+  addCameraOption(command, options)->needs(directory);
+}
+
+CLI::Option* addCameraOption(CLI::App& command, session::RecordingOptions& options) {
+  return command
+      .add_option("--camera", options.cameras,
+                  "Render the simulator's camera NAME into every sample (obs/NAME_image), at the "
+                  "robot preset's size or WIDTHxHEIGHT; repeatable (see crisp info)")
+      ->type_name("NAME[:WIDTHxHEIGHT]")
+      ->allow_extra_args(false);
 }
 
 void printRecordingSummary(const json& r) {

@@ -8,8 +8,10 @@
 
 namespace crisp::cli {
 
-// --record-episodes, --fps, --commands, --episode-length, --episodes.
+// --record-episodes, --fps, --commands, --episode-length, --episodes, --camera.
 void addRecordingOptions(CLI::App& command, session::RecordingOptions& options);
+// --camera NAME[:WIDTHxHEIGHT], repeatable (crisp record's own, handed to run and teleop).
+CLI::Option* addCameraOption(CLI::App& command, session::RecordingOptions& options);
 
 void printRecordingSummary(const nlohmann::json& recording);
 

@@ -171,6 +171,13 @@ std::unique_ptr<EpisodeRecording> EpisodeRecording::open(const RecordingOptions&
     throw SpecError(
         "--record-episodes: nothing would start an episode: not on a terminal (keys r s d q), "
         "so give --commands FILE|- or --episode-length SECONDS");
+  const std::vector<CameraDescription> cameras =
+      chooseCameras(metadata.robot_cameras, options.cameras, metadata.robot);
+  if (!cameras.empty() && metadata.plant == nullptr)
+    throw SpecError(
+        "--camera: cameras are rendered by the simulator (--backend sim); this run's "
+        "backend is " +
+        metadata.backend);
   if (loop.sampleRing() == nullptr)
     throw std::logic_error("--record-episodes: the loop has no sample ring");
 

@@ -184,6 +184,11 @@ RobotDescription loadRobotDescription(const std::string& name) {
   }
   if (const YAML::Node gripper = root["gripper"])
     robot.gripper = parseGripperDescription(gripper, file);
+  if (const YAML::Node cameras = root["cameras"]) {
+    if (robot.mjcf_path.empty())
+      presetError(file, cameras, "key 'cameras' needs 'mjcf': the cameras are the MJCF's");
+    robot.cameras = parseCameraDescriptions(cameras, file);
+  }
   if (!robot.safe_damping.empty() && robot.safe_damping.size() != n) {
     presetError(file, root["safe_damping"],
                 "key 'safe_damping' has " + std::to_string(robot.safe_damping.size()) +

@@ -181,7 +181,7 @@ RunSession::RunSession(Rig& rig, const SessionConfig& config)
       config_.recording, *loop_,
       {config_.command, rig.robot.name, rig.parameters.name, rig.driven().name(), rig.rate_hz,
        &rig.parameters.preset.parameters, &model, nlohmann::json::object(),
-       rig.plant != nullptr && rig.plant->sceneObjects().has_cube},
+       rig.plant != nullptr && rig.plant->sceneObjects().has_cube, rig.robot.cameras, rig.plant},
       targets.stream && targets.stream_fd == 0, [this] { loop_->requestStop(); });
   memory_interval_s_ = config_.memory_interval_s;
   next_memory_sample_s_ = memory_interval_s_;

@@ -231,7 +231,10 @@ TeleopSession::TeleopSession(const TeleopConfig& config) : parts_(std::make_uniq
                                         follower.model.get(),
                                         {{"leader", c.leader.text},
                                          {"follower", c.follower.text},
-                                         {"mode", c.joint_mode ? "joint" : "pose"}}},
+                                         {"mode", c.joint_mode ? "joint" : "pose"}},
+                                        false,
+                                        follower.robot.cameras,
+                                        follower.plant},
                                        false, [leader_loop, follower_loop] {
                                          leader_loop->requestStop();
                                          follower_loop->requestStop();

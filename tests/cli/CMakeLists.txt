@@ -52,6 +52,9 @@ target_link_libraries(test_identify_cli PRIVATE crisp::identify crisp::presets)
 # `crisp teleop`: the whole pipeline in simulation (--fast).
 crisp_add_binary_test(test_teleop_cli test_teleop_cli.cpp)
 
+# The simulator's cameras: listed by crisp info, chosen with --camera, rendered into episodes.
+crisp_add_binary_test(test_camera_cli test_camera_cli.cpp)
+
 # `crisp record` and `crisp run --record-episodes` (--fast), the files read back by h5py.
 crisp_add_binary_test(test_record_cli test_record_cli.cpp)
 

@@ -46,3 +46,10 @@ gripper:
   gains: {kp: 2000, kd: 50} # the loop's position control of the opening (N/m, N s/m)
   safe_state: hold          # the safe state opens nothing: a held object stays held
   source: Franka Emika Panda and FR3 datasheets (Franka Hand); libfranka Gripper
+# Cameras of the MJCF (<camera> by name) that --camera NAME[:WIDTHxHEIGHT] renders: size in
+# pixels and frame rate (default 640x480 at 30 fps, a RealSense colour stream). 224x224: the
+# input of the usual visuomotor policies (ResNet-18 encoders).
+cameras:
+  - {name: wrist, width: 224, height: 224, fps: 30}   # on the hand, looking along the fingers
+  - {name: front, width: 224, height: 224, fps: 30}   # fixed, facing the arm across the table
+  - {name: side, width: 224, height: 224, fps: 30}    # fixed, from the arm's right

@@ -6,10 +6,13 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "crisp/control/parameters.hpp"
 #include "crisp/loop/control_loop.hpp"
 #include "crisp/model/model.hpp"
+#include "crisp/session/camera_description.hpp"
+#include "crisp/sim/mujoco_plant.hpp"
 
 namespace crisp::session {
 
@@ -19,6 +22,9 @@ struct RecordingOptions {
   std::string commands;  // --commands FILE|-
   double episode_length = 0.0;
   int episodes = 0;
+  // --camera NAME[:WIDTHxHEIGHT], repeatable: the simulator's cameras rendered into each
+  // sample (obs/<NAME>_image), chosen from the robot's (chooseCameras).
+  std::vector<std::string> cameras;
 };
 
 // Before the loop is made: its sample ring at --fps.
@@ -34,6 +40,10 @@ struct RecordingMetadata {
   nlohmann::json extra = nlohmann::json::object();  // e.g. the leader of a teleop
   // The simulator's scene has an object (obs/object_pose); the gripper comes from the loop.
   bool object = false;
+  // The robot's cameras (its preset's) and the simulator that renders them: --camera chooses
+  // among these; a run without a simulator has no cameras to render.
+  std::vector<CameraDescription> robot_cameras;
+  const sim::MujocoPlant* plant = nullptr;
 };
 
 class EpisodeRecording {

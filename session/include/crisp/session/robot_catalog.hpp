@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "crisp/model/model.hpp"
+#include "crisp/session/camera_description.hpp"
 #include "crisp/session/gripper_description.hpp"
 
 namespace crisp::session {
@@ -43,6 +44,8 @@ struct RobotDescription {
   std::vector<double> rotor_inertia;
   // The robot's gripper (gripper: in its preset), if it has one.
   std::optional<GripperDescription> gripper;
+  // The cameras of its MJCF a run may render (cameras: in its preset), in the preset's order.
+  std::vector<CameraDescription> cameras;
 
   Model loadModel() const;
 };

@@ -1,0 +1,40 @@
+#pragma once
+// A robot's cameras as its robot preset declares them (the `cameras:` list, crisp-presets(5)):
+// the name of a <camera> in its MJCF, the image size and the frame rate. And the choice of a
+// run (--camera NAME[:WIDTHxHEIGHT], repeatable): which of them are rendered, at which size.
+#include <string>
+#include <vector>
+
+namespace YAML {
+class Node;
+}
+
+namespace crisp::session {
+
+// A RealSense colour stream's defaults, for a camera whose preset entry gives no size or rate.
+inline constexpr int kDefaultCameraWidth = 640;
+inline constexpr int kDefaultCameraHeight = 480;
+inline constexpr double kDefaultCameraFps = 30.0;
+// The largest side a camera may have (MuJoCo's offscreen buffer is sized for it).
+inline constexpr int kMaxCameraSide = 4096;
+
+struct CameraDescription {
+  std::string name;  // the MJCF's <camera name=...>
+  int width = kDefaultCameraWidth;
+  int height = kDefaultCameraHeight;
+  double fps = kDefaultCameraFps;
+};
+
+// Reads a `cameras:` list of the robot preset `file`. Throws std::runtime_error naming the
+// file, the line and the key.
+std::vector<CameraDescription> parseCameraDescriptions(const YAML::Node& node,
+                                                       const std::string& file);
+
+// The cameras a run renders: one per --camera spec (NAME or NAME:WIDTHxHEIGHT), in the order
+// given, from the robot's own (`robot` names it in errors). Throws SpecError naming --camera
+// and the cameras the robot has.
+std::vector<CameraDescription> chooseCameras(const std::vector<CameraDescription>& available,
+                                             const std::vector<std::string>& specs,
+                                             const std::string& robot);
+
+}  // namespace crisp::session
