@@ -623,6 +623,23 @@ std::string MujocoPlant::lastError() const { return impl_->error; }
 const PlantOptions& MujocoPlant::options() const { return impl_->options; }
 mjModel_* MujocoPlant::mjModel() const { return impl_->m; }
 mjData_* MujocoPlant::mjData() const { return impl_->d; }
+const std::string& MujocoPlant::mjcfPath() const { return impl_->path; }
+
+QposLayout MujocoPlant::qposLayout() const {
+  const Impl& s = *impl_;
+  QposLayout layout;
+  for (int i = 0; i < s.dof; ++i) layout.arm.push_back(s.map.qpos_adr[i]);
+  for (int j : s.finger_joints) {
+    layout.fingers.push_back(s.m->jnt_qposadr[j]);
+    layout.finger_range.push_back(
+        s.m->jnt_limited[j]
+            ? std::array<double, 2>{s.m->jnt_range[2 * j], s.m->jnt_range[2 * j + 1]}
+            : std::array<double, 2>{1.0, -1.0});
+  }
+  layout.cube = s.cube_qpos_adr;
+  layout.base_in_world = s.map.base_in_world;
+  return layout;
+}
 
 void MujocoPlant::configure(const loop::BackendState& initial) {
   Impl& s = *impl_;

@@ -14,3 +14,9 @@ crisp_add_test(test_mujoco_reference test_mujoco_reference.cpp)
 crisp_add_test(test_plant_gripper test_plant_gripper.cpp)
 target_include_directories(test_plant_gripper PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(test_plant_gripper PRIVATE yaml-cpp)
+
+# The simulator's cameras, rendered offscreen (PNG files of them on request).
+find_package(ZLIB REQUIRED)
+crisp_add_test(test_camera_renderer test_camera_renderer.cpp)
+target_include_directories(test_camera_renderer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(test_camera_renderer PRIVATE yaml-cpp ZLIB::ZLIB mujoco::mujoco)

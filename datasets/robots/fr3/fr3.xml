@@ -47,10 +47,11 @@ Hand: the Franka Hand as in the URDF (figures from Franka Robotics' franka_descr
   against the open stop takes each finger 0.05 mm past it.
 - The other geoms (hand housing, finger mounts and blades) keep MuJoCo's default contact.
 Cameras (crisp's --camera; sizes and rates in the robot preset's cameras:): "wrist" on the hand,
-  6 cm off its housing along hand x, looking along the fingers (hand +z; image up = hand +x,
-  the fingers in the lower half), fovy 60 (a wrist-mounted RealSense D405 sees about 58);
+  6 cm off its housing along hand x, looking along the fingers tilted 30 degrees towards them
+  (image up = hand +x: the finger pads in the lower half), fovy 60 (a wrist-mounted RealSense
+  D405 sees about 58);
   "front" and "side", fixed in the world at 1.1 m and 0.95 m from the table of the table and
-  table-cube scenes (its centre about 0.35 m ahead of the base, 0.4 m up, which both aim at).
+  table-cube scenes (its centre about 0.35 m ahead of the base, 0.4 m up; they aim there).
 Limits: Franka docs, control parameters for FR3 (full q_min/q_max, qd_max, tau_max).
 Numbers as gathered in crisp's shared/reference/robots.md. Written for crisp; no meshes.
 -->
@@ -64,7 +65,7 @@ Numbers as gathered in crisp's shared/reference/robots.md. Written for crisp; no
   <worldbody>
     <light name="top" pos="0 0 3" dir="0 0 -1" directional="true"/>
     <geom name="floor" type="plane" size="2 2 0.05" contype="0" conaffinity="1" rgba="0.4 0.45 0.5 1"/>
-    <camera name="front" pos="1.1 0 0.9" xyaxes="0 1 0 -0.5547 0 0.8321" fovy="45"/>
+    <camera name="front" pos="1.1 0 0.9" xyaxes="0 1 0 -0.5145 0 0.8575" fovy="45"/>
     <camera name="side" pos="0.35 -0.95 0.8" xyaxes="1 0 0 0 0.388 0.9216" fovy="45"/>
     <body name="base">
       <body name="fr3_link0">
@@ -102,7 +103,7 @@ Numbers as gathered in crisp's shared/reference/robots.md. Written for crisp; no
                         <inertial pos="-0.01 0 0.03" mass="0.73" diaginertia="0.001 0.0025 0.0017"/>
                         <geom name="fr3_hand_geom" type="box" pos="0 0 0.0292" size="0.03 0.09 0.0292"/>
                         <site name="fr3_hand_tcp" pos="0 0 0.1034" quat="1 0 0 0"/>
-                        <camera name="wrist" pos="0.06 0 0.03" xyaxes="0 1 0 1 0 0" fovy="60"/>
+                        <camera name="wrist" pos="0.06 0 0.05" xyaxes="0 1 0 0.866 0 0.5" fovy="60"/>
                         <body name="fr3_leftfinger" pos="0 0 0.0584">
                           <inertial pos="0 0 0" mass="0.015" diaginertia="2.375e-06 2.375e-06 7.5e-07"/>
                           <joint name="fr3_finger_joint1" type="slide" axis="0 1 0" range="0 0.04" armature="0.2" solreflimit="0.004 1" solimplimit="0.995 0.999 0.001"/>

@@ -33,6 +33,7 @@
 // above the model's (0.7 % of M77 = 0.0067 kg m^2 at home), the other joints' by the same
 // 4.8e-5 kg m^2 or less (0.1 % of their smallest, M55 = 0.043 kg m^2). Without
 // gripper_joints the plant holds them where they are (as crisp's model does).
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -106,6 +107,17 @@ struct SceneObjects {
   double cube_friction = 0.0;  // sliding, on the table (the fingers' pads hold it with 1.0)
 };
 
+// Where the state a tick record holds (crisp's joints, the gripper's opening, the object's
+// pose) lies in the plant's MuJoCo qpos: what poses a copy of its model as a record shows it
+// (the cameras render from a record this way, so that an image shows the state stored beside it).
+struct QposLayout {
+  std::vector<int> arm;      // qpos address of crisp's joint i
+  std::vector<int> fingers;  // the gripper's finger joints, each half the opening
+  std::vector<std::array<double, 2>> finger_range;  // their ranges (lower > upper: unlimited)
+  int cube = -1;                                    // the cube's free joint (7 qpos), -1: none
+  Transform base_in_world;                          // crisp's base frame in MuJoCo's world
+};
+
 class MujocoPlant : public loop::Backend {
  public:
   // Loads the robot's MJCF, maps the model's joints by name and checks that masses,
@@ -166,6 +178,8 @@ class MujocoPlant : public loop::Backend {
   VectorX gravityTorque(const VectorX& q) const;
   const PlantOptions& options() const;
   mjModel_* mjModel() const;
+  QposLayout qposLayout() const;
+  const std::string& mjcfPath() const;
   mjData_* mjData() const;
 
  private:
