@@ -16,6 +16,7 @@
 #include "crisp/record/command_line_reader.hpp"
 #include "crisp/record/episode_recorder.hpp"
 #include "crisp/record/keyboard_reader.hpp"
+#include "crisp/session/simulated_cameras.hpp"
 #include "crisp/session/spec_error.hpp"
 
 namespace crisp::session {
@@ -89,6 +90,14 @@ std::string envArgs(const RecordingMetadata& m, double fps, const record::Episod
   return json{{"env_name", "crisp/" + m.robot}, {"type", "crisp"}, {"env_kwargs", kwargs}}.dump();
 }
 
+json cameraNames(const SimulatedCameras* cameras) {
+  json names = json::array();
+  if (cameras != nullptr)
+    for (const record::ImageStream& s : cameras->streams())
+      names.push_back({{"name", s.name}, {"width", s.width}, {"height", s.height}});
+  return names;
+}
+
 // DIR/<robot>_<UTC date-time>.hdf5, with _2, _3, ... if that exists.
 std::string episodeFilePath(const std::string& directory, const std::string& robot) {
   std::error_code error;
@@ -130,6 +139,7 @@ struct EpisodeRecording::Parts {
   record::CommandQueue commands;
   std::unique_ptr<record::CommandLineReader> lines;
   std::unique_ptr<record::KeyboardReader> keys;
+  std::unique_ptr<SimulatedCameras> cameras;  // before the recorder, which renders with them
   std::unique_ptr<record::EpisodeRecorder> recorder;
   std::atomic<bool> quit{false};  // set on the recorder thread
   std::optional<json> summary;
@@ -190,7 +200,10 @@ std::unique_ptr<EpisodeRecording> EpisodeRecording::open(const RecordingOptions&
     }
   }
   if (keys) parts->keys = std::make_unique<record::KeyboardReader>(parts->commands);
-  const record::EpisodeLayout layout = episodeLayout(metadata, loop);
+  if (!cameras.empty())
+    parts->cameras = std::make_unique<SimulatedCameras>(*metadata.plant, cameras);
+  record::EpisodeLayout layout = episodeLayout(metadata, loop);
+  if (parts->cameras) layout.images = parts->cameras->streams();
   parts->file =
       std::make_unique<record::EpisodeFile>(episodeFilePath(options.directory, metadata.robot),
                                             envArgs(metadata, options.fps, layout), layout);
@@ -199,6 +212,7 @@ std::unique_ptr<EpisodeRecording> EpisodeRecording::open(const RecordingOptions&
   config.fps = options.fps;
   config.episode_length_s = options.episode_length;
   config.episodes = options.episodes;
+  config.frames = parts->cameras.get();
   Parts* raw = parts.get();
   parts->recorder = std::make_unique<record::EpisodeRecorder>(config, *parts->file,
                                                               *loop.sampleRing(), parts->commands,
@@ -241,10 +255,13 @@ json EpisodeRecording::finish() {
                  {"samples_expected", s.samples_expected},
                  {"samples_written", s.samples_written},
                  {"samples_lost", s.samples_lost},
+                 {"cameras", cameraNames(parts_->cameras.get())},
+                 {"frames_failed", s.frames_failed},
                  {"demos", demos},
                  {"quit", parts_->quit.load()},
                  {"file_error", s.file_error.empty() ? json(nullptr) : json(s.file_error)}};
-  failed_ = !s.episodes_lost.empty() || s.samples_lost > 0 || !s.file_error.empty();
+  failed_ = !s.episodes_lost.empty() || s.samples_lost > 0 || !s.file_error.empty() ||
+            s.frames_failed > 0;
   parts_->summary = result;
   return result;
 }

@@ -1,6 +1,7 @@
 #include "crisp/sim/offscreen_gl.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -37,6 +38,10 @@ namespace {
 }  // namespace
 
 OffscreenGl::OffscreenGl() : impl_(std::make_unique<Impl>()) {
+  // llvmpipe rasterizes on as many threads as there are cores, which then compete with the
+  // control loop's: one thread (unless the user chose otherwise) leaves it a core. Measured on 2
+  // shared cores, two 224x224 cameras at 30 fps: see README, Cameras.
+  setenv("LP_NUM_THREADS", "1", 0);
   // The surfaceless platform needs neither an X server nor a GPU: Mesa renders with llvmpipe.
   const auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
       eglGetProcAddress("eglGetPlatformDisplayEXT"));

@@ -126,6 +126,30 @@ void writeColumns(hid_t group, const char* name, const std::vector<loop::TickRec
         std::string("dataset ") + name);
 }
 
+// Frames (N, H, W, 3) uint8, one frame a chunk (a reader takes frames one at a time), deflated.
+void writeFrames(hid_t group, const ImageStream& stream, std::size_t frames,
+                 const std::vector<std::uint8_t>& pixels) {
+  const std::string name = stream.name + "_image";
+  check(pixels.size() == frames * stream.bytes(), "dataset " + name + " (frames)");
+  const hsize_t dims[4] = {frames, static_cast<hsize_t>(stream.height),
+                           static_cast<hsize_t>(stream.width), 3};
+  Handle space(H5Screate_simple(4, dims, nullptr), H5Sclose);
+  Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (frames > 0) {
+    const hsize_t chunk[4] = {1, dims[1], dims[2], 3};
+    // Level 4: most of level 9's size at a fraction of its time (rendered frames have large
+    // flat areas).
+    check(H5Pset_chunk(properties.get(), 4, chunk) >= 0 && H5Pset_deflate(properties.get(), 4) >= 0,
+          "dataset " + name + " (chunks)");
+  }
+  Handle dataset(H5Dcreate2(group, name.c_str(), H5T_STD_U8LE, space.get(), H5P_DEFAULT,
+                            properties.get(), H5P_DEFAULT),
+                 H5Dclose);
+  check(dataset.ok() && (frames == 0 || H5Dwrite(dataset.get(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL,
+                                                 H5P_DEFAULT, pixels.data()) >= 0),
+        "dataset " + name);
+}
+
 using Record = loop::TickRecord;
 void writeMatrix(hid_t group, const char* name, const std::vector<Record>& samples, int columns,
                  const std::function<double(const Record&, int)>& value) {
@@ -146,6 +170,7 @@ std::vector<std::string> observationKeys(const EpisodeLayout& layout) {
   if (layout.gripper)
     keys.insert(keys.end(), {"gripper_opening", "gripper_force", "gripper_grasp"});
   if (layout.object) keys.emplace_back("object_pose");
+  for (const ImageStream& stream : layout.images) keys.push_back(stream.name + "_image");
   return keys;
 }
 
@@ -156,7 +181,7 @@ std::vector<std::string> actionColumns(const EpisodeLayout& layout) {
 }
 
 EpisodeFile::EpisodeFile(const std::string& path, const std::string& env_args_json, int dof)
-    : EpisodeFile(path, env_args_json, EpisodeLayout{dof, false, 0.0, 0.08, false}) {}
+    : EpisodeFile(path, env_args_json, EpisodeLayout{dof, false, 0.0, 0.08, false, {}}) {}
 
 EpisodeFile::EpisodeFile(const std::string& path, const std::string& env_args_json,
                          const EpisodeLayout& layout)
@@ -185,7 +210,8 @@ EpisodeFile::~EpisodeFile() {
 }
 
 std::string EpisodeFile::writeDemo(const std::vector<Record>& samples,
-                                   std::uint64_t samples_expected, double fps) {
+                                   std::uint64_t samples_expected, double fps,
+                                   const std::vector<std::vector<std::uint8_t>>& images) {
   prepareHdf5();
   const std::string name = "demo_" + std::to_string(next_demo_++);
   if (file_ < 0) throw std::runtime_error("the episode file " + path_ + " is closed");
@@ -227,6 +253,17 @@ std::string EpisodeFile::writeDemo(const std::vector<Record>& samples,
         return i < 3 ? r.object_position[i] : r.object_quaternion[i - 3];
       });
     const hid_t d = demo.get();
+    if (!layout_.images.empty()) {
+      check(images.size() == layout_.images.size(), "the images of " + name);
+      Handle stamps(H5Gcreate2(d, "image_timestamps", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                    H5Gclose);
+      check(stamps.ok(), "group image_timestamps");
+      for (std::size_t i = 0; i < images.size(); ++i) {
+        writeFrames(o, layout_.images[i], samples.size(), images[i]);
+        writeMatrix(stamps.get(), layout_.images[i].name.c_str(), samples, 0,
+                    [](const Record& r, int) { return r.t; });
+      }
+    }
     const double span = layout_.gripper_opening_max - layout_.gripper_opening_min;
     const double closed = layout_.gripper_opening_min;
     writeMatrix(d, "actions", samples, layout_.gripper ? 8 : 7,

@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 #include <pthread.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -40,6 +41,7 @@ void EpisodeRecorder::start() {
       drain();
       if (next_sample_ == before) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
+    if (config_.frames != nullptr) config_.frames->release();  // finish() may render next
   });
 }
 
@@ -79,6 +81,7 @@ void EpisodeRecorder::take(const loop::TickRecord& sample) {
   if (!recording_ && auto_length_ > 0 && !finished()) apply({CommandKind::kStart});
   if (!recording_) return;
   episode_.push_back(sample);
+  captureFrames(sample);
   // An automatic episode spans its length in sample times, whether or not one went missing.
   if (auto_length_ > 0 && sample_ + 1 - episode_first_ >= auto_length_) {
     ++sample_;  // the episode ends after this sample
@@ -98,6 +101,7 @@ void EpisodeRecorder::apply(const RecorderCommand& command) {
       recording_ = true;
       episode_first_ = sample_;
       episode_.clear();
+      episode_images_.clear();
       if (config_.announce)
         fmt::print(stderr, "crisp: recording: episode started at t = {:.3f} s\n",
                    static_cast<double>(loop::sampleTick(sample_, config_.rate_hz, config_.fps)) /
@@ -119,6 +123,24 @@ void EpisodeRecorder::apply(const RecorderCommand& command) {
   }
 }
 
+void EpisodeRecorder::captureFrames(const loop::TickRecord& sample) {
+  if (config_.frames == nullptr) return;
+  const std::vector<ImageStream>& streams = config_.frames->streams();
+  episode_images_.resize(streams.size());
+  frame_pointers_.resize(streams.size());
+  for (std::size_t i = 0; i < streams.size(); ++i) {
+    std::vector<std::uint8_t>& frames = episode_images_[i];
+    frames.resize(frames.size() + streams[i].bytes());
+    frame_pointers_[i] = frames.data() + frames.size() - streams[i].bytes();
+  }
+  if (config_.frames->capture(sample, frame_pointers_.data())) return;
+  if (summary_.frames_failed++ == 0)
+    fmt::print(stderr, "crisp: recording: error: the cameras could not render t = {:.3f} s\n",
+               sample.t);
+  for (std::size_t i = 0; i < streams.size(); ++i)
+    std::fill(frame_pointers_[i], frame_pointers_[i] + streams[i].bytes(), 0);
+}
+
 void EpisodeRecorder::save() {
   if (!recording_) {
     if (config_.announce) fmt::print(stderr, "crisp: recording: no episode to save\n");
@@ -133,7 +155,7 @@ void EpisodeRecorder::save() {
   const std::uint64_t expected = sample_ - episode_first_;
   const std::string name = file_.nextDemoName();
   try {
-    const std::string demo = file_.writeDemo(episode_, expected, config_.fps);
+    const std::string demo = file_.writeDemo(episode_, expected, config_.fps, episode_images_);
     ++summary_.episodes_saved;
     summary_.samples_expected += expected;
     summary_.samples_written += episode_.size();
@@ -148,6 +170,7 @@ void EpisodeRecorder::save() {
                episode_.size());
   }
   episode_.clear();
+  episode_images_.clear();
 }
 
 void EpisodeRecorder::discard(const char* why) {
@@ -160,6 +183,7 @@ void EpisodeRecorder::discard(const char* why) {
   if (config_.announce)
     fmt::print(stderr, "crisp: recording: episode {} ({} samples)\n", why, episode_.size());
   episode_.clear();
+  episode_images_.clear();
 }
 
 void EpisodeRecorder::quit() {
@@ -180,6 +204,7 @@ RecordingSummary EpisodeRecorder::finish() {
                "crisp: recording: the run ended during an episode ({} samples): not saved\n",
                episode_.size());
     episode_.clear();
+    episode_images_.clear();
   }
   try {
     file_.close();

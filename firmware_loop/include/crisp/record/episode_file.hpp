@@ -19,6 +19,11 @@
 //                                          2 reached, 3 held, 4 lost (attribute "states")
 //   in simulation, with an object in the scene (EpisodeLayout::object):
 //   /data/demo_N/obs/object_pose           (N, 7)  x y z qx qy qz qw, base frame
+//   with cameras (EpisodeLayout::images, e.g. --camera wrist):
+//   /data/demo_N/obs/<camera>_image        (N, H, W, 3) uint8 RGB, rows from the top, chunked
+//                                          one frame a chunk, deflate (HDF5's gzip filter)
+//   /data/demo_N/image_timestamps/<camera> (N,) float64 loop time of the state each frame
+//                                          shows (s; a simulated camera's: the sample's)
 //   /data/demo_N/actions       (N, 7) the commanded target pose x y z qx qy qz qw (absolute,
 //                              base frame): what the controller tracked at that sample;
 //                              (N, 8) with a gripper: its commanded target, normalized (0
@@ -35,6 +40,7 @@
 #include <vector>
 
 #include "crisp/loop/tick_record.hpp"
+#include "crisp/record/frame_source.hpp"
 
 namespace crisp::record {
 
@@ -45,6 +51,7 @@ struct EpisodeLayout {
   double gripper_opening_min = 0.0;  // m: normalizes the gripper's action column
   double gripper_opening_max = 0.08;
   bool object = false;
+  std::vector<ImageStream> images;  // obs/<name>_image, one frame per sample
 };
 
 // The observation keys under obs/, in file order (the arm's alone, or for a layout).
@@ -65,8 +72,11 @@ class EpisodeFile {
 
   // Writes the next demo_N and flushes; returns its name. Throws std::runtime_error naming
   // the file and the demo when HDF5 refuses (the demo number is not reused).
+  // With images: one buffer per layout image stream, its frames one after another (one per
+  // sample, height x width x 3 bytes each).
   std::string writeDemo(const std::vector<loop::TickRecord>& samples,
-                        std::uint64_t samples_expected, double fps);
+                        std::uint64_t samples_expected, double fps,
+                        const std::vector<std::vector<std::uint8_t>>& images = {});
   void close();  // throws like writeDemo
   const std::string& path() const noexcept { return path_; }
   int demos() const noexcept { return demos_; }

@@ -18,6 +18,7 @@
 #include "crisp/loop/tick_record.hpp"
 #include "crisp/record/command_queue.hpp"
 #include "crisp/record/episode_file.hpp"
+#include "crisp/record/frame_source.hpp"
 
 namespace crisp::record {
 
@@ -28,6 +29,8 @@ struct RecorderConfig {
   double episode_length_s = 0.0;
   int episodes = 0;      // with episode_length_s: quit after this many saved (0: no limit)
   bool announce = true;  // one line on stderr per start, save, discard
+  // The images of each sample (the file's layout has its streams); null: none.
+  FrameSource* frames = nullptr;
 };
 
 struct LostEpisode {
@@ -49,6 +52,7 @@ struct RecordingSummary {
   std::string file_error;          // closing the file failed (the demos flushed before are there)
   std::vector<std::string> demos;  // names written, in order
   std::vector<std::uint64_t> demo_samples;
+  std::uint64_t frames_failed = 0;  // samples whose images could not be captured (left black)
 };
 
 class EpisodeRecorder {
@@ -71,6 +75,7 @@ class EpisodeRecorder {
   void drain();
   void take(const loop::TickRecord& sample);
   void apply(const RecorderCommand& command);
+  void captureFrames(const loop::TickRecord& sample);
   void save();
   void discard(const char* why);
   void quit();
@@ -89,6 +94,8 @@ class EpisodeRecorder {
   bool quitting_ = false;
   std::uint64_t episode_first_ = 0;  // sample index where the episode started
   std::vector<loop::TickRecord> episode_;
+  std::vector<std::vector<std::uint8_t>> episode_images_;  // per stream, the episode's frames
+  std::vector<std::uint8_t*> frame_pointers_;
   std::uint64_t auto_length_ = 0;  // samples per automatic episode
   RecordingSummary summary_;
 
