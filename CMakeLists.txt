@@ -114,7 +114,7 @@ include(CMakePackageConfigHelpers)
 set(CRISP_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/crisp)
 set(CRISP_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/crisp)
 set(CRISP_EXPORTED_LIBRARIES)
-foreach(library core control presets backend sim loop identify can teleop dds record session)
+foreach(library core control presets backend sim loop view identify can teleop dds record session)
   if(TARGET crisp_${library})
     set_target_properties(crisp_${library} PROPERTIES EXPORT_NAME ${library})
     list(APPEND CRISP_EXPORTED_LIBRARIES crisp_${library})
@@ -172,7 +172,7 @@ endif()
 configure_file(libcrisp/cmake/crisp.pc.in ${CMAKE_BINARY_DIR}/crisp.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/crisp.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig
         COMPONENT development)
-install(DIRECTORY datasets/robots DESTINATION ${CRISP_INSTALL_DATADIR} COMPONENT runtime)
+install(DIRECTORY datasets/robots datasets/view DESTINATION ${CRISP_INSTALL_DATADIR} COMPONENT runtime)
 install(DIRECTORY man/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT runtime
         FILES_MATCHING PATTERN "*.1")
 install(DIRECTORY man/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man5 COMPONENT runtime
@@ -202,13 +202,13 @@ set(CPACK_DEBIAN_RUNTIME_PACKAGE_SECTION science)
 # The shared libraries the binary links (MuJoCo, Cyclone DDS, HDF5, ...) from dpkg-shlibdeps;
 # the Python module's interpreter and numpy by name.
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "python3 (>= 3.11), python3 (<< 3.12), python3-numpy")
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "python3 (>= 3.11), python3 (<< 3.12), python3-numpy, libjs-three")
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SUGGESTS "python3-h5py")
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_NAME libcrisp-dev)
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_SECTION libdevel)
 # What crispConfig.cmake finds: the -dev packages of every library the static ones use.
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_DEPENDS
-    "crisp (= ${PROJECT_VERSION}), libeigen3-dev (>= 3.4), liburdfdom-dev, libtinyxml-dev, pkg-config, libyaml-cpp-dev, libfmt-dev, nlohmann-json3-dev, libmujoco-dev, libbullet-dev, libbullet-extras-dev, libceres-dev, cyclonedds-dev, libhdf5-dev")
+    "crisp (= ${PROJECT_VERSION}), libeigen3-dev (>= 3.4), liburdfdom-dev, libtinyxml-dev, pkg-config, libyaml-cpp-dev, libfmt-dev, nlohmann-json3-dev, libmujoco-dev, libbullet-dev, libbullet-extras-dev, libceres-dev, cyclonedds-dev, libhdf5-dev, libwebsockets-dev")
 set(CPACK_COMPONENT_RUNTIME_DESCRIPTION "crisp command-line tool, robot descriptions, man pages, Python module")
 set(CPACK_COMPONENT_DEVELOPMENT_DESCRIPTION "crisp libraries and headers for your own programs")
 include(CPack)

@@ -85,3 +85,18 @@ else()
   message(STATUS "crisp: built without DDS (CRISP_DDS=OFF): crisp run --dds, crisp topics, "
                  "crisp bench dds and the Python module are off")
 endif()
+
+# The live view's server (crisp run --view): HTTP and WebSocket over Debian's
+# libwebsockets-dev (its CMake package's targets drag in event-loop plugins we do not use, and
+# its pkg-config file names an unknown module: the library and header are found directly).
+find_library(CRISP_LIBWEBSOCKETS websockets REQUIRED)
+# Where the page finds three.js at run time (Debian's libjs-three), served by crisp itself.
+set(CRISP_THREE_JS_DIR /usr/share/javascript/three CACHE PATH "three.js of the live view (libjs-three)")
+find_path(CRISP_LIBWEBSOCKETS_INCLUDE libwebsockets.h REQUIRED)
+file(GLOB CRISP_VIEW_SOURCES CONFIGURE_DEPENDS src/view/*.cpp)
+add_library(crisp_view ${CRISP_VIEW_SOURCES})
+add_library(crisp::view ALIAS crisp_view)
+target_include_directories(crisp_view PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                      PRIVATE ${CRISP_LIBWEBSOCKETS_INCLUDE})
+target_link_libraries(crisp_view PUBLIC crisp::loop Threads::Threads
+                                 PRIVATE ${CRISP_LIBWEBSOCKETS} fmt::fmt nlohmann_json::nlohmann_json)

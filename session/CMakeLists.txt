@@ -7,10 +7,11 @@ file(GLOB CRISP_SESSION_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(crisp_session STATIC ${CRISP_SESSION_SOURCES})
 add_library(crisp::session ALIAS crisp_session)
 target_include_directories(crisp_session PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_compile_definitions(crisp_session PRIVATE CRISP_SOURCE_DATA_DIR="${CRISP_SOURCE_DATA_DIR}")
+target_compile_definitions(crisp_session PRIVATE CRISP_SOURCE_DATA_DIR="${CRISP_SOURCE_DATA_DIR}"
+                                                   CRISP_THREE_JS_DIR="${CRISP_THREE_JS_DIR}")
 target_link_libraries(crisp_session
   PUBLIC crisp::core crisp::control crisp::presets crisp::sim crisp::loop crisp::can
-         crisp::teleop crisp::record nlohmann_json::nlohmann_json
+         crisp::teleop crisp::record crisp::view nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp fmt::fmt)
 # The DDS bridge when this build has it (CRISP_DDS): without it `--dds` is refused by name.
 if(TARGET crisp_dds)

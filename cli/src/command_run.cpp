@@ -29,6 +29,7 @@
 #include "recording_options.hpp"
 #include "robot_options.hpp"
 #include "stop_signals.hpp"
+#include "view_options.hpp"
 
 namespace crisp::cli {
 namespace {
@@ -65,6 +66,8 @@ struct RunOptions {
   bool dds = false;
   session::DdsChoice dds_choice;        // --dds (crisp-run(1), DDS)
   session::RecordingOptions recording;  // --record-episodes (crisp-record(1))
+  std::string view;                     // --view [ADDRESS:]PORT (crisp-run(1), VIEW)
+  bool view_control = false;
 };
 
 // "0.5" (every kind) or "pose=0.2,joint=0.5,wrench=0.1,stiffness=1" (the kinds named).
@@ -247,6 +250,7 @@ json summaryJson(const session::RunReport& run) {
   if (!run.backend_error.empty()) result["backend_error"] = run.backend_error;
   if (!run.dds.is_null()) result["dds"] = run.dds;
   if (!run.recording.is_null()) result["recording"] = run.recording;
+  if (!run.view.is_null()) result["view"] = run.view;
   if (run.pick_and_place) result["pick_and_place"] = pickAndPlaceJson(*run.pick_and_place);
   if (run.gripper) result["gripper"] = session::gripperSummary(*run.gripper);
   return result;
@@ -417,6 +421,7 @@ session::SessionConfig sessionConfig(const RunOptions& o) {
     targets.csv = o.targets;
   }
   if (o.dds) targets.dds = o.dds_choice;
+  if (!o.view.empty()) config.view = viewChoice(o.view, o.view_control);
   return config;
 }
 
@@ -430,6 +435,7 @@ int runCommand(const RunOptions& options) {
   // Everything that can be wrong is checked before the robot moves.
   session::Rig rig = session::buildRig(rigSpec(options));
   session::RunSession run(rig, config);
+  if (config.view) std::cerr << "crisp run: view at " << run.viewUrl() << "\n";
   if (config.targets.stream && options.fast)
     std::cerr << "crisp run: warning: --fast with targets on stdin: the simulation outruns the "
                  "stream, so the watchdog may hold between targets\n";
@@ -598,6 +604,7 @@ void addRunCommand(CLI::App& app, int& exit_code, const session::RecordingOption
   command
       ->add_option("--dds-joint-rate", d.joint_rate_hz, "DDS: joint_states rate (Hz, default 1000)")
       ->needs(dds_flag);
+  addViewOptions(*command, options->view, options->view_control);
   if (recording != nullptr) {
     options->recording = *recording;
   } else {

@@ -621,6 +621,8 @@ void ControlLoop::tick(std::uint64_t index, std::int64_t latency_ns, std::int64_
   }
   r.wakeup_latency_us = static_cast<double>(latency_ns) * 1e-3;
   r.compute_us = static_cast<double>(written - wake_ns) * 1e-3;
+  r.overruns = stats_.overruns;
+  r.fault_reason = stats_.fault_count > 0 ? static_cast<std::uint32_t>(stats_.faults[0].reason) : 0;
   if (!faulted_) {
     stats_.tracking.add(r.position_error, r.rotation_error);
     if (joint_target_given_ && targets_.q.size() == n)

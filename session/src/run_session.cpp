@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "crisp/can/can_backend.hpp"
@@ -49,6 +50,8 @@ struct RunSession::Parts {
   std::unique_ptr<LiveParameters> live;
   std::vector<MemorySample> memory;
   std::optional<PickAndPlaceSetup> pick_and_place;  // --demo pick-and-place
+  std::unique_ptr<view::ViewServer> view;           // --view
+  std::atomic<bool> view_stop{false};               // a page asked to stop (--view-control)
 };
 
 namespace {
@@ -158,7 +161,9 @@ RunSession::RunSession(Rig& rig, const SessionConfig& config)
   // The writers claim their mailboxes first (a second writer of a kind is refused, naming
   // both), so nothing is created on disk for a run that cannot start. Parameters (on the
   // stream and over DDS): applied to a copy of the preset, validated, then published.
-  if (targets.stream || targets.dds) p.live = std::make_unique<LiveParameters>(rig, *loop_);
+  const bool view_control = config_.view && config_.view->control;
+  if (targets.stream || targets.dds || view_control)
+    p.live = std::make_unique<LiveParameters>(rig, *loop_);
 #ifdef CRISP_WITH_DDS
   // Its endpoints exist before the loop starts, so a client may connect early; a script keeps
   // the kinds it writes.
@@ -185,7 +190,16 @@ RunSession::RunSession(Rig& rig, const SessionConfig& config)
       targets.stream && targets.stream_fd == 0, [this] { loop_->requestStop(); });
   memory_interval_s_ = config_.memory_interval_s;
   next_memory_sample_s_ = memory_interval_s_;
+  if (config_.view)
+    p.view = openView(rig, *loop_, *config_.view, [this](const std::string& message) {
+      return applyViewRequest(message, parts_->live.get(), [this] {
+        parts_->view_stop = true;  // the view's thread: stop_cause_ is the caller's
+        loop_->requestDampedStop();
+      });
+    });
 }
+
+std::string RunSession::viewUrl() const { return parts_->view ? parts_->view->url() : ""; }
 
 RunSession::~RunSession() {
   if (started_ && !report_) {
@@ -193,6 +207,7 @@ RunSession::~RunSession() {
     finish();
   }
   // What reads or writes the loop goes before it.
+  parts_->view.reset();
   stream_.reset();
   parts_->recording.reset();
 #ifdef CRISP_WITH_DDS
@@ -221,6 +236,7 @@ loop::RealtimeReport RunSession::start() {
     if (p.bridge) p.bridge->start();
 #endif
     if (p.recording) p.recording->start();
+    if (p.view) p.view->start();
   }
   report_realtime_ = realtime;
   return realtime;
@@ -267,9 +283,11 @@ const RunReport& RunSession::finish() {
   if (p.bridge) p.bridge->stop();
 #endif
   loop_->join();
-  sampleMemory();  // the last interval, when the run ends on it
+  if (p.view) p.view->stop();  // after the last tick: the pages get the final state
+  sampleMemory();              // the last interval, when the run ends on it
   if (stream_) stream_->stop();
 
+  if (p.view_stop && stop_cause_.empty()) stop_cause_ = "view";
   RunReport report;
   const loop::LoopStatistics& stats = loop_->statistics();
   const Model& model = *rig_.model;
@@ -336,6 +354,7 @@ const RunReport& RunSession::finish() {
     report.recording = p.recording->finish();
     report.recording_failed = p.recording->failed();
   }
+  if (p.view) report.view = viewReport(*p.view);
   report_ = std::move(report);
   return *report_;
 }

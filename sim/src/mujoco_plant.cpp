@@ -680,6 +680,8 @@ void MujocoPlant::setGripperOpening(double opening) {
 
 const SceneObjects& MujocoPlant::sceneObjects() const { return impl_->scene; }
 
+Transform MujocoPlant::baseInWorld() const { return impl_->map.base_in_world; }
+
 std::optional<Transform> MujocoPlant::objectPose() const noexcept {
   const Impl& s = *impl_;
   if (s.cube_qpos_adr < 0) return std::nullopt;

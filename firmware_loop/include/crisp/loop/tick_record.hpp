@@ -55,6 +55,11 @@ struct TickRecord {
   // The simulator's object (kLoopFlagObject), base frame.
   double object_position[3] = {};
   double object_quaternion[4] = {0, 0, 0, 1};
+  // Counters so far, for readers of the state mailbox (LoopStatistics is read only after
+  // the loop ends): overruns before this tick, and the first fault's reason (FaultReason;
+  // 0: none).
+  std::uint64_t overruns = 0;
+  std::uint32_t fault_reason = 0;
 };
 
 // Writes a pose as the records keep it: position, then the quaternion x y z w.

@@ -18,6 +18,7 @@
 #include "crisp/loop/watchdog.hpp"
 #include "crisp/session/episode_recording.hpp"
 #include "crisp/session/live_parameters.hpp"
+#include "crisp/session/live_view.hpp"
 #include "crisp/session/pick_and_place_run.hpp"
 #include "crisp/session/rig.hpp"
 
@@ -65,7 +66,8 @@ struct SessionConfig {
   double memory_interval_s = 60.0;
   TargetSources targets;
   RecordingOptions recording;
-  std::string command = "run";  // what the episode file's env_args name
+  std::string command = "run";     // what the episode file's env_args name
+  std::optional<ViewChoice> view;  // --view: the live view in a browser
 };
 
 struct FaultReport {
@@ -123,6 +125,7 @@ struct RunReport {
   std::optional<CanReport> can;
   nlohmann::json dds;        // the bridge's statistics; null without DDS
   nlohmann::json recording;  // crisp-record(1)'s summary; null without recording
+  nlohmann::json view;       // the live view's URL and counts; null without --view
   bool recording_failed = false;
   // --demo pick-and-place: how it went.
   std::optional<PickAndPlaceReport> pick_and_place;
@@ -164,6 +167,8 @@ class RunSession {
   LiveParameters* liveParameters() noexcept;
   const std::string& targetsName() const noexcept { return targets_name_; }
   double durationS() const noexcept { return duration_s_; }
+  // The live view's page (SessionConfig::view), bound from the constructor on; empty: none.
+  std::string viewUrl() const;
 
  private:
   struct Parts;

@@ -152,6 +152,8 @@ class MujocoPlant : public loop::Backend {
   // cube. objectPose() reads the simulation: call it from the thread that calls write() (or
   // with the loop stopped); it does not allocate.
   const SceneObjects& sceneObjects() const;
+  // crisp's base frame in MuJoCo's world (the robot's MJCF may place its base anywhere).
+  Transform baseInWorld() const;
   std::optional<Transform> objectPose() const noexcept;
   // Outside the loop: put the cube at `pose` (base frame, its centre), at rest. Throws
   // std::logic_error without a cube.
