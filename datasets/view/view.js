@@ -1,0 +1,117 @@
+// crisp view: the WebSocket at /ws (a scene message, then a state message per frame, then
+// "end"), the numbers, the banner (watchdog holds, the safe state, faults) and the plots;
+// with --view-control, the stiffness and stop requests.
+"use strict";
+
+const kFlagWatchdogPose = 1 << 16, kFlagWatchdogJoint = 1 << 17, kFlagWatchdogWrench = 1 << 18,
+      kFlagWatchdogStiffness = 1 << 19, kFlagFault = 1 << 20, kFlagStopping = 1 << 24,
+      kFlagHardLimit = 1 << 25;
+
+const $ = (id) => document.getElementById(id);
+const arm = new ArmView($("scene3d"));
+const errorPlot = new TimePlot($("error-plot"), [
+  { label: "position", color: "#c03000", unit: "mm", scale: 1e3 },
+  { label: "rotation", color: "#3050c0", unit: "rad", scale: 1 }], 10);
+const timing = new TimingHistogram($("timing-histogram"));
+let scene = null, latest = null, ended = false, frames = 0;
+let positionSq = 0, rotationSq = 0;
+
+function banner(text, kind) {
+  const b = $("banner");
+  b.textContent = text;
+  b.className = "banner " + kind;
+}
+
+function showState(s) {
+  latest = s;
+  ++frames;
+  positionSq += s.position_error * s.position_error;
+  rotationSq += s.rotation_error * s.rotation_error;
+  $("ticks").textContent = s.ticks;
+  $("time").textContent = s.t.toFixed(3) + " s";
+  $("position-error").textContent = (s.position_error * 1e3).toFixed(3) + " mm";
+  $("rotation-error").textContent = s.rotation_error.toFixed(4) + " rad";
+  $("position-rms").textContent = (Math.sqrt(positionSq / frames) * 1e3).toFixed(3) + " mm";
+  $("rotation-rms").textContent = Math.sqrt(rotationSq / frames).toFixed(4) + " rad";
+  $("overruns").textContent = s.overruns;
+  $("frames").textContent = frames;
+  $("gripper").textContent = s.gripper
+    ? `opening ${(s.gripper[0] * 1e3).toFixed(1)} mm (target ${(s.gripper[1] * 1e3).toFixed(1)}), ` +
+      `force ${s.gripper[2].toFixed(1)} N, ${s.grasp}` : "none";
+  errorPlot.add(s.t, [s.position_error, s.rotation_error]);
+  timing.add(s.wakeup_us, s.compute_us);
+  const holds = [];
+  if (s.flags & kFlagWatchdogPose) holds.push("pose");
+  if (s.flags & kFlagWatchdogJoint) holds.push("joint");
+  if (s.flags & kFlagWatchdogWrench) holds.push("wrench");
+  if (s.flags & kFlagWatchdogStiffness) holds.push("stiffness");
+  if (s.fault || (s.flags & kFlagFault)) {
+    banner(`FAULT: ${s.fault || "safe state"} (safe state since the fault)`, "fault");
+  } else if (s.flags & kFlagStopping) {
+    banner("stopping: the safe state's damping", "hold");
+  } else if (holds.length > 0) {
+    banner(`watchdog: ${holds.join(", ")} target silent, holding`, "hold");
+  } else {
+    banner(`live: ${scene.robot} on ${scene.backend}, preset ${scene.preset}` +
+           (s.flags & kFlagHardLimit ? " [hard limit]" : ""), "live");
+  }
+  arm.pose(s);
+}
+
+function draw() {
+  const ee = arm.render();
+  if (ee && latest) {
+    const view = $("scene3d");
+    view.dataset.eeX = ee.x.toFixed(1);
+    view.dataset.eeY = ee.y.toFixed(1);
+    view.dataset.arm = arm.hasArm ? "drawn" : "none";
+  }
+  errorPlot.draw();
+  if (latest && scene) {
+    drawBars($("torque-bars"), latest.tau_cmd, scene.torque_limit_nm, "|tau_cmd| / torque limit");
+    drawBars($("rate-bars"), latest.tau_rate, scene.torque_rate_limit_nm_s, "|d tau_cmd / dt| (mean over a frame) / rate limit");
+    timing.draw(latest.overruns);
+  }
+  requestAnimationFrame(draw);
+}
+
+function setUpControl(socket) {
+  $("control").hidden = false;
+  const slider = $("stiffness");
+  slider.value = 600;
+  $("stiffness-value").textContent = slider.value;
+  slider.addEventListener("change", () => {
+    $("stiffness-value").textContent = slider.value;
+    const k = Number(slider.value);
+    socket.send(JSON.stringify({ type: "control",
+      parameters: { "task.k_pos_x": k, "task.k_pos_y": k, "task.k_pos_z": k } }));
+  });
+  $("stop").addEventListener("click", () => socket.send(JSON.stringify({ type: "control", stop: true })));
+}
+
+function connect() {
+  const socket = new WebSocket(`ws://${location.host}/ws`);
+  socket.onmessage = (event) => {
+    const m = JSON.parse(event.data);
+    if (m.type === "scene") {
+      scene = m;
+      $("robot").textContent = `${m.robot}: ${m.dof} joints, ${m.rate_hz} Hz, view ${m.frame_rate_hz} Hz`;
+      arm.build(m);
+      if (m.control) setUpControl(socket);
+    } else if (m.type === "state") {
+      showState(m);
+    } else if (m.type === "end") {
+      ended = true;
+      document.body.dataset.ended = "yes";
+      banner(`the run ended after ${latest ? latest.ticks : 0} ticks`, "ended");
+    } else if (m.type === "reply") {
+      $("reply").textContent = m.ok ? "applied" : "refused: " + m.error;
+    }
+  };
+  socket.onclose = () => {
+    if (!ended) banner("disconnected: is crisp still running?", "connecting");
+  };
+}
+
+connect();
+requestAnimationFrame(draw);
