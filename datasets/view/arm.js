@@ -163,6 +163,7 @@ class ArmView {
     this.scene.updateMatrixWorld();
     const p = this.ee.clone().applyMatrix4(this.base.matrixWorld).project(this.camera);
     const rect = this.renderer.domElement.getBoundingClientRect();
-    return { x: rect.left + ((p.x + 1) / 2) * rect.width, y: rect.top + ((1 - p.y) / 2) * rect.height };
+    const u = (p.x + 1) / 2, v = (1 - p.y) / 2;
+    return { u, v, x: rect.left + u * rect.width, y: rect.top + v * rect.height };
   }
 }

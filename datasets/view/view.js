@@ -14,7 +14,7 @@ const errorPlot = new TimePlot($("error-plot"), [
   { label: "rotation", color: "#3050c0", unit: "rad", scale: 1 }], 10);
 const timing = new TimingHistogram($("timing-histogram"));
 let scene = null, latest = null, ended = false, frames = 0;
-let positionSq = 0, rotationSq = 0;
+let positionMax = 0, rotationMax = 0;  // over the frames this page got
 
 function banner(text, kind) {
   const b = $("banner");
@@ -25,14 +25,14 @@ function banner(text, kind) {
 function showState(s) {
   latest = s;
   ++frames;
-  positionSq += s.position_error * s.position_error;
-  rotationSq += s.rotation_error * s.rotation_error;
+  positionMax = Math.max(positionMax, s.position_error);
+  rotationMax = Math.max(rotationMax, s.rotation_error);
   $("ticks").textContent = s.ticks;
   $("time").textContent = s.t.toFixed(3) + " s";
   $("position-error").textContent = (s.position_error * 1e3).toFixed(3) + " mm";
   $("rotation-error").textContent = s.rotation_error.toFixed(4) + " rad";
-  $("position-rms").textContent = (Math.sqrt(positionSq / frames) * 1e3).toFixed(3) + " mm";
-  $("rotation-rms").textContent = Math.sqrt(rotationSq / frames).toFixed(4) + " rad";
+  $("position-max").textContent = (positionMax * 1e3).toFixed(3) + " mm";
+  $("rotation-max").textContent = rotationMax.toFixed(4) + " rad";
   $("overruns").textContent = s.overruns;
   $("frames").textContent = frames;
   $("gripper").textContent = s.gripper
@@ -64,6 +64,8 @@ function draw() {
     const view = $("scene3d");
     view.dataset.eeX = ee.x.toFixed(1);
     view.dataset.eeY = ee.y.toFixed(1);
+    view.dataset.eeU = ee.u.toFixed(4);  // in the 3D view, 0..1 from its left and top
+    view.dataset.eeV = ee.v.toFixed(4);
     view.dataset.arm = arm.hasArm ? "drawn" : "none";
   }
   errorPlot.draw();

@@ -88,3 +88,13 @@ target_compile_definitions(test_law_cli
 # The hand through the binary: the pick-and-place demo, bench grasp, a recorded episode of it,
 # gripper targets on stdin.
 crisp_add_binary_test(test_pick_and_place_cli test_pick_and_place_cli.cpp)
+
+# `crisp run --view` in headless Chromium (Debian's chromium): the page shows the run's ticks
+# and tracking error, and its screenshot the arm where its 3D view puts it. Release trees
+# only: the sanitizer trees' runs would test Chromium's patience, not crisp's code (the
+# view's server is tested there without a browser: tests/firmware_loop/view).
+if(NOT CRISP_SANITIZE)
+  add_test(NAME ViewBrowser COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_view_browser.py
+                                    $<TARGET_FILE:crisp> ${CMAKE_CURRENT_BINARY_DIR}/view_browser)
+  set_tests_properties(ViewBrowser PROPERTIES LABELS unit TIMEOUT 180 COST 50)
+endif()
