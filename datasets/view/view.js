@@ -14,6 +14,7 @@ const errorPlot = new TimePlot($("error-plot"), [
   { label: "rotation", color: "#3050c0", unit: "rad", scale: 1 }], 10);
 const timing = new TimingHistogram($("timing-histogram"));
 let scene = null, latest = null, ended = false, frames = 0;
+let dirty = true;  // a new state or a camera move since the last render
 let positionMax = 0, rotationMax = 0;  // over the frames this page got
 
 function banner(text, kind) {
@@ -56,9 +57,17 @@ function showState(s) {
            (s.flags & kFlagHardLimit ? " [hard limit]" : ""), "live");
   }
   arm.pose(s);
+  dirty = true;
 }
 
+// Renders only what changed: at the view's frame rate, not the screen's (software WebGL on
+// the robot's computer would take a core from the loop's machine otherwise).
 function draw() {
+  if (!dirty) {
+    requestAnimationFrame(draw);
+    return;
+  }
+  dirty = false;
   const ee = arm.render();
   if (ee && latest) {
     const view = $("scene3d");
@@ -115,5 +124,7 @@ function connect() {
   };
 }
 
+arm.controls.addEventListener("change", () => { dirty = true; });
+window.addEventListener("resize", () => { dirty = true; });
 connect();
 requestAnimationFrame(draw);
