@@ -63,6 +63,8 @@ class BenchLoop {
       : rig_(session::buildRig(benchRig(robot, preset_name))) {}
 
   const Transform& homePose() const { return rig_.start_pose; }
+  // crisp.feedforward on for the runs after this (the preset's own value otherwise).
+  void enableFeedForward() { rig_.parameters.preset.parameters.feedforward.enabled = true; }
 
   LoopRun run(const loop::TargetSchedule& schedule, double duration_s, bool keep_records) {
     if (runs_++ > 0) {  // each run starts at home, at rest
@@ -282,6 +284,40 @@ PolicyTracking benchPolicyTracking(const session::RobotDescription& robot,
   result.rotation_rms_rad = run.statistics->tracking.rotationRms();
   result.max_torque_rate = run.max_torque_rate;
   result.max_delta_tau = run.max_delta_tau;
+  result.fault = run.fault;
+  return result;
+}
+
+constexpr double kChunkSettleS = 1.0;
+
+ChunkTracking benchChunkTracking(const session::RobotDescription& robot, const std::string& preset,
+                                 const TrackingBenchOptions& options) {
+  BenchLoop bench(robot, preset);
+  bench.enableFeedForward();
+  loop::ChunkPolicyOptions chunks;
+  chunks.seed = options.seed;
+  chunks.duration_s = options.policy_duration_s;
+  const Transform start = bench.homePose();
+  const loop::TargetSchedule schedule = loop::demoChunkSchedule("figure-eight", start, chunks);
+  const LoopRun run = bench.run(schedule, options.policy_duration_s, true);
+  ChunkTracking result;
+  result.preset = preset;
+  // From the second second on: the path starts moving at t = 0, and until its first chunk
+  // arrives (50 to 150 ms) the policy has said nothing to follow.
+  double sum_sq = 0.0;
+  std::size_t samples = 0;
+  for (const RunRecord& r : run.records) {
+    if (r.sample.t < kChunkSettleS) continue;
+    const double error =
+        (r.ee_position - loop::demoPathPose("figure-eight", start, r.sample.t).translation).norm();
+    sum_sq += error * error;
+    result.position_max_m = std::max(result.position_max_m, error);
+    ++samples;
+  }
+  if (samples > 0) result.position_rms_m = std::sqrt(sum_sq / static_cast<double>(samples));
+  result.max_torque_step = run.max_torque_rate;
+  result.reference_velocity_jump_m_s = run.statistics->reference_velocity_jump_max;
+  result.points_skipped = run.statistics->trajectory_points_skipped;
   result.fault = run.fault;
   return result;
 }

@@ -3,6 +3,7 @@
 // simulation. A shipped preset in the real loop (loop::ControlLoop, free-running) on the
 // MuJoCo plant, as `crisp run --fast` runs it, steps through seeded random targets near
 // home; and the policy case, a figure-eight sampled and held at a policy's rate.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,19 @@ struct PolicyTracking {
   std::string fault;
 };
 
+// The chunked policy case: the figure-eight as a diffusion policy sends it (chunks of 16
+// points 0.1 s apart, one every 0.1 s, each computed from the path at its stamp and delivered
+// 50 to 150 ms later, seeded), with crisp.feedforward on; errors against the path itself.
+struct ChunkTracking {
+  std::string preset;
+  double position_rms_m = 0.0;  // against the figure-eight at each tick's time, after 1 s
+  double position_max_m = 0.0;
+  double max_torque_step = 0.0;              // Nm per tick, as the held cases' dtau_max
+  double reference_velocity_jump_m_s = 0.0;  // the largest, over the tick of a switch
+  std::uint64_t points_skipped = 0;          // past (latency) or nearer than min_lead
+  std::string fault;
+};
+
 // The random targets: home's end-effector pose moved by a random direction a distance in
 // [max_distance / 4, max_distance] and turned about a random axis by up to max_angle.
 std::vector<Transform> randomTargets(const Transform& home_pose,
@@ -81,5 +95,8 @@ PresetTracking benchPresetTracking(const session::RobotDescription& robot,
 PolicyTracking benchPolicyTracking(const session::RobotDescription& robot,
                                    const std::string& preset, double rate_hz,
                                    const TrackingBenchOptions& options);
+
+ChunkTracking benchChunkTracking(const session::RobotDescription& robot, const std::string& preset,
+                                 const TrackingBenchOptions& options);
 
 }  // namespace crisp::cli

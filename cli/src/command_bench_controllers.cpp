@@ -165,6 +165,8 @@ const std::vector<std::string> kTrackingPresets = {"operational_space", "cartesi
 // The policy case's controller: the default of `crisp run`.
 const char* const kPolicyPreset = "cartesian_impedance";
 const double kPolicyRates[] = {10.0, 30.0};
+// The chunked policy case's controllers, with crisp.feedforward on.
+const char* const kChunkPresets[] = {"cartesian_impedance", "operational_space"};
 
 struct BenchControllersOptions {
   session::RobotSelection robot;
@@ -254,6 +256,8 @@ void benchTracking(const Model& model, const session::RobotDescription& robot,
   std::vector<PolicyTracking> policies;
   for (double rate : kPolicyRates)
     policies.push_back(benchPolicyTracking(robot, kPolicyPreset, rate, o));
+  std::vector<ChunkTracking> chunked;
+  for (const char* preset : kChunkPresets) chunked.push_back(benchChunkTracking(robot, preset, o));
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
@@ -282,6 +286,15 @@ void benchTracking(const Model& model, const session::RobotDescription& robot,
                                                 {"preset", p.preset},
                                                 {"fault", faultJson(p.fault)}};
   }
+  nlohmann::json chunks = nlohmann::json::object();
+  for (const ChunkTracking& c : chunked)
+    chunks[c.preset] = {{"position_rms_m", c.position_rms_m},
+                        {"position_max_m", c.position_max_m},
+                        {"max_torque_step_nm", c.max_torque_step},
+                        {"reference_velocity_jump_m_s", c.reference_velocity_jump_m_s},
+                        {"points_skipped", c.points_skipped},
+                        {"fault", faultJson(c.fault)}};
+  policy["chunks"] = chunks;
   double largest_step = 0.0;
   for (const PresetTracking& p : presets)
     for (const StepResult& s : p.steps) largest_step = std::max(largest_step, s.step_m);
@@ -328,6 +341,16 @@ void benchTracking(const Model& model, const session::RobotDescription& robot,
     fmt::print("  {:<10} {:>12.3f} {:>12.3f} {:>14.4f} {:>9.3f}{}\n",
                fmt::format("{:g} Hz", p.rate_hz), p.position_rms_m * 1e3, p.position_max_m * 1e3,
                p.rotation_rms_rad, p.max_torque_rate, p.fault.empty() ? "" : "  FAULT " + p.fault);
+  fmt::print(
+      "\nbench controllers {} chunked policy: figure-eight in chunks of 16 points at 10 Hz, "
+      "50-150 ms late, crisp.feedforward on, error against the path after 1 s\n",
+      robot.name);
+  fmt::print("  {:<22} {:>12} {:>12} {:>9} {:>14}\n", "preset", "pos_rms_mm", "pos_max_mm",
+             "dtau_max", "v_ref_jump_m_s");
+  for (const ChunkTracking& c : chunked)
+    fmt::print("  {:<22} {:>12.3f} {:>12.3f} {:>9.3f} {:>14.5f}{}\n", c.preset,
+               c.position_rms_m * 1e3, c.position_max_m * 1e3, c.max_torque_step,
+               c.reference_velocity_jump_m_s, c.fault.empty() ? "" : "  FAULT " + c.fault);
   fmt::print("  ({:.1f} s wall for the tracking part)\n", wall_s);
   if (!options.plot.empty()) fmt::print("  plot: {}\n", options.plot);
 }

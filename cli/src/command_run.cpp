@@ -232,6 +232,12 @@ json summaryJson(const session::RunReport& run) {
       {"max_torque_nm", s.max_torque},
       {"hard_limit", hard_limit},
       {"watchdog", watchdog},
+      {"trajectories",
+       {{"received", s.targets_received[static_cast<int>(loop::TargetKind::kTrajectory)]},
+        {"refused", s.trajectories_refused},
+        {"stale", s.trajectories_stale},
+        {"points_skipped", s.trajectory_points_skipped},
+        {"reference_velocity_jump_max_m_s", s.reference_velocity_jump_max}}},
       {"faults", faults},
       {"ring_drops", s.ring_drops},
       {"log", log},
@@ -318,6 +324,14 @@ void printRunSummary(const session::RunReport& run) {
           fmt::format("{}{} {}", watchdog.empty() ? "" : ", ",
                       loop::targetKindName(static_cast<loop::TargetKind>(k)), s.watchdog_events[k]);
   fmt::print("  watchdog   {}\n", watchdog.empty() ? "no hold" : watchdog + " hold(s)");
+  if (const std::uint64_t received =
+          s.targets_received[static_cast<int>(loop::TargetKind::kTrajectory)];
+      received > 0 || s.trajectories_refused > 0 || s.trajectories_stale > 0)
+    fmt::print(
+        "  trajectories {} taken ({} points passed over), {} refused, {} stale; "
+        "reference velocity jump at a switch {:.4f} m/s\n",
+        received, s.trajectory_points_skipped, s.trajectories_refused, s.trajectories_stale,
+        s.reference_velocity_jump_max);
   if (run.faults.empty()) fmt::print("  faults     none\n");
   for (const session::FaultReport& f : run.faults)
     fmt::print("  FAULT      {} at tick {} ({:.3f} s): {}\n", f.reason, f.tick, f.t, f.detail);

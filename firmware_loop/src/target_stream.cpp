@@ -114,6 +114,108 @@ control::GripperCommand gripperTarget(const json& value,
   return command;
 }
 
+// "trajectory": {"stamp", "dt", "points": [{"t", "pose" | "q", "twist" | "qd", "gripper"}]}
+// into `out`; the shape is checked here (naming trajectory.points[i].key), the values by
+// trajectoryProblem() against the robot and its clock (now, loop time).
+void trajectoryTarget(const json& value, const Model& model,
+                      const std::optional<control::GripperParameters>& gripper, double now,
+                      TargetTrajectory& out) {
+  const std::string where = "\"trajectory\"";
+  if (!value.is_object())
+    throw std::runtime_error(where + " must be an object {\"stamp\", \"dt\", \"points\"}");
+  for (const auto& [key, item] : value.items())
+    if (key != "stamp" && key != "dt" && key != "points")
+      throw std::runtime_error(where + ": unknown key \"" + key + "\" (known: stamp, dt, points)");
+  const auto number = [&](const json& v, const std::string& name) {
+    if (!v.is_number()) throw std::runtime_error(where + ": " + name + " must be a number");
+    return v.get<double>();
+  };
+  out.has_stamp = value.contains("stamp");
+  out.stamp = out.has_stamp ? number(value["stamp"], "stamp") : 0.0;
+  const bool has_dt = value.contains("dt");
+  const double dt = has_dt ? number(value["dt"], "dt") : 0.0;
+  if (has_dt && !(dt > 0.0 && std::isfinite(dt)))
+    throw std::runtime_error(where + ": dt must be a time > 0 s, got " + std::to_string(dt));
+  if (!value.contains("points") || !value["points"].is_array())
+    throw std::runtime_error(where + ": points must be an array of points");
+  const json& points = value["points"];
+  if (points.size() > static_cast<std::size_t>(kMaxTrajectoryPoints))
+    throw std::runtime_error(where + ": points: " + std::to_string(points.size()) +
+                             " points, at most " + std::to_string(kMaxTrajectoryPoints) +
+                             " fit a trajectory (send the rest in the next one)");
+  const int n = model.dof();
+  out.size = static_cast<int>(points.size());
+  for (int i = 0; i < out.size; ++i) {
+    const json& point = points[static_cast<std::size_t>(i)];
+    const std::string name = "points[" + std::to_string(i) + "]";
+    if (!point.is_object())
+      throw std::runtime_error(where + ": " + name +
+                               " must be an object {\"t\", \"pose\" or \"q\"}");
+    for (const auto& [key, item] : point.items())
+      if (key != "t" && key != "pose" && key != "q" && key != "twist" && key != "qd" &&
+          key != "gripper")
+        throw std::runtime_error(where + ": " + name + ": unknown key \"" + key +
+                                 "\" (known: t, pose, q, twist, qd, gripper)");
+    TrajectoryPoint& p = out.points[static_cast<std::size_t>(i)];
+    if (point.contains("t") == has_dt)
+      throw std::runtime_error(where + ": " + name +
+                               (has_dt
+                                    ? ": give \"t\" per point or \"dt\" for all, not both"
+                                    : ": \"t\" (s after the stamp) is missing (or give \"dt\")"));
+    p.t = has_dt ? i * dt : number(point["t"], name + ".t");
+    const bool pose = point.contains("pose"), joint = point.contains("q");
+    if (pose == joint)
+      throw std::runtime_error(where + ": " + name + ": give \"pose\" or \"q\", one of them");
+    const TrajectorySpace space = pose ? TrajectorySpace::kPose : TrajectorySpace::kJoint;
+    if (i == 0) out.space = space;
+    if (space != out.space)
+      throw std::runtime_error(where + ": " + name + ": one kind per trajectory (points[0] has \"" +
+                               (out.space == TrajectorySpace::kPose ? "pose" : "q") + "\")");
+    p.has_velocity = false;
+    if (pose) {
+      const std::vector<double> v = numbers(point["pose"], name + ".pose", 7);
+      const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
+      if (std::abs(q.norm() - 1.0) > 0.01)
+        throw std::runtime_error(where + ": " + name + ".pose: quaternion norm " +
+                                 std::to_string(q.norm()) + ", expected a unit quaternion");
+      p.pose.translation = Vector3d(v[0], v[1], v[2]);
+      p.pose.rotation = q.normalized().toRotationMatrix();
+      if (point.contains("qd"))
+        throw std::runtime_error(where + ": " + name +
+                                 ": \"qd\" goes with \"q\"; a pose takes \"twist\"");
+      if (point.contains("twist")) {
+        p.twist = Eigen::Map<const Vector6>(numbers(point["twist"], name + ".twist", 6).data());
+        p.has_velocity = true;
+      }
+    } else {
+      p.q = Eigen::Map<const Eigen::VectorXd>(
+          numbers(point["q"], name + ".q", static_cast<std::size_t>(n)).data(), n);
+      if (point.contains("twist"))
+        throw std::runtime_error(where + ": " + name +
+                                 ": \"twist\" goes with \"pose\"; q takes \"qd\"");
+      if (point.contains("qd")) {
+        p.qd = Eigen::Map<const Eigen::VectorXd>(
+            numbers(point["qd"], name + ".qd", static_cast<std::size_t>(n)).data(), n);
+        p.has_velocity = true;
+      }
+    }
+    p.has_gripper = point.contains("gripper");
+    if (p.has_gripper) {
+      if (!gripper)
+        throw std::runtime_error(where + ": " + name +
+                                 ".gripper: this robot has no gripper (a robot preset declares "
+                                 "one under gripper:)");
+      const double v = number(point["gripper"], name + ".gripper");
+      if (const std::string problem = gripperValueProblem(v); !problem.empty())
+        throw std::runtime_error(where + ": " + name + ".gripper: " + problem);
+      p.gripper_opening = control::openingFromValue(*gripper, v);
+    }
+  }
+  if (const std::string problem = trajectoryProblem(out, model, gripper ? &*gripper : nullptr, now);
+      !problem.empty())
+    throw std::runtime_error(where + ": " + problem);
+}
+
 }  // namespace
 
 TargetStream::TargetStream(int fd, std::string source, ControlLoop& loop,
@@ -127,7 +229,8 @@ TargetStream::TargetStream(int fd, std::string source, ControlLoop& loop,
       loop_(loop),
       targets_(loop.claimTargets(source_, TargetKinds::all())),
       requests_(std::move(requests)),
-      data_(loop.model()) {}
+      data_(loop.model()),
+      trajectory_(std::make_unique<TargetTrajectory>()) {}
 
 TargetStream::~TargetStream() { stop(); }
 
@@ -180,10 +283,10 @@ std::string TargetStream::handleLine(const std::string& text, int line_number) {
     for (const auto& [key, value] : message.items()) {
       if (key != "pose" && key != "q" && key != "qd" && key != "wrench" && key != "stiffness" &&
           key != "gripper" && key != "parameters" && key != "load_parameters" &&
-          key != "switch_preset")
+          key != "switch_preset" && key != "trajectory")
         throw std::runtime_error("unknown key \"" + key +
                                  "\" (known: pose, q, qd, wrench, stiffness, gripper, "
-                                 "parameters, load_parameters, switch_preset)");
+                                 "trajectory, parameters, load_parameters, switch_preset)");
     }
     if (message.contains("parameters") + message.contains("load_parameters") +
             message.contains("switch_preset") >
@@ -243,6 +346,15 @@ std::string TargetStream::handleLine(const std::string& text, int line_number) {
     const bool has_gripper = message.contains("gripper");
     control::GripperCommand gripper;
     if (has_gripper) gripper = gripperTarget(message["gripper"], loop_.gripper());
+    const bool has_trajectory = message.contains("trajectory");
+    if (has_trajectory) {
+      if (message.contains("pose") || message.contains("q"))
+        throw std::runtime_error(
+            "\"trajectory\" replaces \"pose\" and \"q\": give them as its points");
+      TickRecord now;
+      loop_.latestState(now);
+      trajectoryTarget(message["trajectory"], model, loop_.gripper(), now.t, *trajectory_);
+    }
     // At most one parameter request: what it is, and the call that makes it.
     std::string request_name;
     std::function<std::string()> request;
@@ -311,6 +423,7 @@ std::string TargetStream::handleLine(const std::string& text, int line_number) {
     if (has_wrench) targets_.publishWrench(wrench);
     if (has_stiffness) targets_.publishStiffness(stiffness);
     if (has_gripper) targets_.publishGripper(gripper);
+    if (has_trajectory) targets_.publishTrajectory(*trajectory_);
     return {};
   } catch (const std::exception& e) {
     return source_ + ":" + std::to_string(line_number) + ": " + e.what();

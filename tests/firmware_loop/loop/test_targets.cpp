@@ -228,6 +228,52 @@ TEST(TargetStream, ValidLinesPublishAndInvalidOnesNameTheLine) {
   EXPECT_EQ(f.parameters.size(), 1u);
 }
 
+TEST(TargetStream, TrajectoryLinesTakeTimedPointsOrAFixedDtAndNameTheBadField) {
+  StreamFixture f;
+  EXPECT_EQ(
+      f.stream.handleLine(
+          R"({"trajectory": {"stamp": 0.0, "points": [{"t": 0.0, "pose": [0.3, 0, 0.5, 1, 0, 0, 0]},)"
+          R"( {"t": 0.1, "pose": [0.31, 0, 0.5, 1, 0, 0, 0], "twist": [0.1, 0, 0, 0, 0, 0]}]}})",
+          1),
+      "");
+  EXPECT_EQ(f.stream.handleLine(
+                R"({"trajectory": {"dt": 0.05, "points": [{"q": [0, -0.7, 0, -2.3, 0, 1.6, 0.8]},)"
+                R"( {"q": [0, -0.7, 0, -2.3, 0, 1.6, 0.9], "qd": [0, 0, 0, 0, 0, 0, 0.5]}]}})",
+                2),
+            "");
+  const auto fails = [&](const std::string& line, const std::string& part) {
+    const std::string error = f.stream.handleLine(line, 9);
+    EXPECT_EQ(error.rfind("stdin:9: \"trajectory\": ", 0), 0u) << error;
+    EXPECT_NE(error.find(part), std::string::npos) << error;
+  };
+  const std::string pose = R"("pose": [0.3, 0, 0.5, 1, 0, 0, 0])";
+  fails(R"({"trajectory": {"points": [{"t": 0.2, )" + pose + R"(}, {"t": 0.1, )" + pose + "}]}}",
+        "points[1].t: 0.1 s is not after the previous point's 0.2 s");
+  fails(R"({"trajectory": {"points": [{)" + pose + "}]}}",
+        "points[0]: \"t\" (s after the stamp) is missing");
+  fails(R"({"trajectory": {"dt": 0.1, "points": [{"t": 0, )" + pose + "}]}}", "not both");
+  fails(R"({"trajectory": {"dt": -1, "points": []}})", "dt must be a time > 0 s");
+  fails(R"({"trajectory": {"points": []}})", "points: a trajectory needs at least one point");
+  fails(R"({"trajectory": {"points": [{"t": 0, "q": [0, -0.7, 0, -2.3, 0, 1.6, 0.8]}, {"t": 1, )" +
+            pose + "}]}}",
+        "points[1]: one kind per trajectory");
+  fails(R"({"trajectory": {"points": [{"t": 0, "q": [0, 0, 0, 0, 0, 0, 0]}]}})",
+        "points[0].q: joint fr3_joint4 = 0 is outside its limits");
+  fails(R"({"trajectory": {"points": [{"t": 0, )" + pose + R"(, "gripper": 0.5}]}})",
+        "points[0].gripper: this robot has no gripper");
+  fails(R"({"trajectory": {"stamp": 50, "points": [{"t": 0, )" + pose + "}]}}",
+        "stamp: 50 s is 50 s ahead of the robot's clock");
+  fails(R"({"trajectory": {"pts": []}})", "unknown key \"pts\"");
+  std::string many = R"({"trajectory": {"dt": 0.01, "points": [)";
+  for (int i = 0; i < 65; ++i) many += (i ? ", {" : "{") + pose + "}";
+  fails(many + "]}}", "points: 65 points, at most 64 fit a trajectory");
+  EXPECT_NE(f.stream
+                .handleLine(
+                    R"({"trajectory": {"points": [{"t": 0, )" + pose + R"(}]}, )" + pose + "}", 10)
+                .find("\"trajectory\" replaces \"pose\" and \"q\""),
+            std::string::npos);
+}
+
 TEST(TargetStream, ADuplicateKeyIsRefusedNamingIt) {
   // nlohmann kept the last one: the first pose was silently dropped.
   StreamFixture f;

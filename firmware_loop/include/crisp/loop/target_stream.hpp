@@ -15,6 +15,14 @@
 //   {"load_parameters": "file.yaml"}      a parameter file on top of the running parameters;
 //   {"load_parameters": {"path": "file.yaml", "controller": "name", "joint_prefix": "left_"}}
 //   {"switch_preset": "joint_control"}    one of the robot's shipped presets instead
+//   {"trajectory": {"stamp": T, "dt": 0.1, "points": [{"t": 0.0, "pose": [...]}, ...]}}
+//                                         a target trajectory (an action chunk, at most 64
+//                                         points): each point a "pose" or a "q" (one kind per
+//                                         trajectory), optional "twist" [vx vy vz wx wy wz] or
+//                                         "qd", optional "gripper" (normalized); "t" per point
+//                                         or "dt" for all (s after the stamp); "stamp" the
+//                                         robot-clock time (s, the log's t) of the observation
+//                                         the points come from, else they count from arrival
 // At most one of parameters, load_parameters and switch_preset per line.
 // The first invalid line (not JSON, NaN/Inf, wrong sizes, unknown keys, a joint beyond
 // its limits, a joint velocity beyond the robot's velocity limits, a wrench beyond the hard
@@ -24,10 +32,11 @@
 // is kept (refusals(), and a line on stderr from the reader thread) and counted, and the run
 // goes on. The whole "parameters" object (the whole file, the whole preset) is applied or
 // refused as one. Files are read here, on the reader's thread, never on the loop's.
-// Any line may carry any kind, so the stream claims all five target mailboxes under its
+// Any line may carry any kind, so the stream claims all six target mailboxes under its
 // source name when it is made (parameters go through the setter, which holds their claim).
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <string>
 #include <thread>
 #include <utility>
@@ -86,6 +95,7 @@ class TargetStream {
   TargetPublisher targets_;
   ParameterRequests requests_;
   Data data_;
+  std::unique_ptr<TargetTrajectory> trajectory_;  // a line's chunk, checked before it goes
   std::string error_;
   std::vector<std::string> refusals_;
   std::string last_refusal_;
