@@ -36,6 +36,7 @@ struct TeleopOptions {
   std::string leader, follower;
   std::string mode = "pose";
   double stream_rate = 30.0;
+  bool no_feedforward = false;
   std::string force_feedback = "wrench";
   std::string feedback_source = "sensor";
   double duration = 0.0;
@@ -267,6 +268,7 @@ session::TeleopConfig teleopConfig(const TeleopOptions& o) {
   c.rate_hz = kLoopRate;
   c.joint_mode = o.mode == "joint";
   c.stream_rate_hz = o.stream_rate;
+  c.feedforward = !o.no_feedforward;
   c.feedback_mode = o.force_feedback == "wrench"  ? control::FeedbackMode::kWrench
                     : o.force_feedback == "joint" ? control::FeedbackMode::kJoint
                                                   : control::FeedbackMode::kOff;
@@ -396,6 +398,9 @@ void addTeleopCommand(CLI::App& app, int& exit_code, const session::RecordingOpt
   command->add_option(
       "--stream-rate", options->stream_rate,
       "Rate the leader's pose reaches the follower (Hz, default 30; 0: every tick)");
+  command->add_flag("--no-feedforward", options->no_feedforward,
+                    "Pose mode: the follower's law without the leader's velocity (the paper's), "
+                    "as its preset says");
   command
       ->add_option("--force-feedback", options->force_feedback,
                    "Reflect the follower's wrench (default), joint torques, or off")

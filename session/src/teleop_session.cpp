@@ -140,6 +140,10 @@ TeleopSession::TeleopSession(const TeleopConfig& config) : parts_(std::make_uniq
   Rig& follower = *p.follower;
   makeLeaderParameters(c, leader);
   p.leader_controller.configure(*leader.model, leader.parameters.preset.parameters);
+  if (c.feedforward && !c.joint_mode) {
+    follower.parameters.preset.parameters.feedforward.enabled = true;
+    follower.parameters.preset.parameters.feedforward.inertia = true;
+  }
   p.follower_controller.configure(*follower.model, follower.parameters.preset.parameters);
 
   // The virtual operator, only with a simulated leader: on CAN a person guides it.

@@ -2,6 +2,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "crisp/algorithms/algorithms.hpp"
@@ -47,11 +48,14 @@ TeleopBridge::TeleopBridge(const BridgeConfig& config, const Model& leader_model
   feedback_input_.torque = VectorX::Zero(n);
   follower_q_ = VectorX::Zero(follower_model.dof());
   follower_tau_external_ = VectorX::Zero(follower_model.dof());
+  leader_motion_ = std::make_unique<loop::TargetTrajectory>();
 }
 
 void TeleopBridge::connect(loop::ControlLoop& leader, loop::ControlLoop& follower) {
-  loop::TargetKinds kinds =
-      config_.mode == TeleopMode::kPose ? loop::TargetKind::kPose : loop::TargetKind::kJoint;
+  // Pose mode streams the leader's motion as short trajectories (pose and velocity).
+  loop::TargetKinds kinds = config_.mode == TeleopMode::kPose
+                                ? loop::TargetKind::kPose | loop::TargetKind::kTrajectory
+                                : loop::TargetKinds(loop::TargetKind::kJoint);
   if (follower.gripper()) kinds = kinds | loop::TargetKind::kGripper;
   follower_targets_.emplace(follower.claimTargets("teleop leader", kinds));
   if (leader.gripper() && operator_ != nullptr)
@@ -193,7 +197,7 @@ void TeleopBridge::stream(double t) noexcept {
   bool published = false;
   if (config_.mode == TeleopMode::kPose) {
     streamed_target_ = mapping_.followerTarget(leader_pose_);
-    published = follower_targets_->publishPose(streamed_target_);
+    published = follower_targets_->publishTrajectory(leaderMotion(every_tick));
     if (published) {
       pending_t_[pending_next_] = t;
       pending_x_[pending_next_] = streamed_target_.translation.x();
@@ -209,6 +213,37 @@ void TeleopBridge::stream(double t) noexcept {
   }
   if (published) ++stats_.stream_messages;
   stream_tick_ = true;
+}
+
+const loop::TargetTrajectory& TeleopBridge::leaderMotion(bool every_tick) noexcept {
+  // The leader's pose now and where its velocity takes it over the next stream intervals, on
+  // the follower's clock (its newest tick is this tick, give or take one): the follower's
+  // reference passes over the points its lead time has left behind and runs through the rest
+  // at the leader's velocity, with no step between two messages.
+  const Matrix6X& jacobian =
+      frameJacobian(leader_model_, leader_data_, leader_q_, leader_model_.end_effector,
+                    ReferenceFrame::kLocalWorldAligned);
+  Vector6 twist = jacobian * leader_qd_;
+  twist.head<3>() *= mapping_.config().scale;
+  const double interval = every_tick ? config_.period_s : 1.0 / config_.stream_rate_hz;
+  loop::TargetTrajectory& motion = *leader_motion_;
+  motion.space = loop::TrajectorySpace::kPose;
+  motion.has_stamp = true;
+  motion.stamp = follower_record_.t + config_.period_s;
+  // Long enough to reach past the follower's min_lead at any stream rate.
+  const int points =
+      std::clamp(static_cast<int>(std::ceil(0.15 / interval)) + 2, 3, loop::kMaxTrajectoryPoints);
+  motion.size = points;
+  for (int i = 0; i < points; ++i) {
+    loop::TrajectoryPoint& point = motion.points[static_cast<std::size_t>(i)];
+    const double dt = i * interval;
+    point.t = dt;
+    point.pose.translation = streamed_target_.translation + dt * twist.head<3>();
+    point.pose.rotation = so3Exp(dt * twist.tail<3>()) * streamed_target_.rotation;
+    point.has_velocity = true;
+    point.twist = twist;
+  }
+  return motion;
 }
 
 void TeleopBridge::streamGripper(double t, bool stream_tick) noexcept {

@@ -118,8 +118,11 @@ struct Controller::Impl {
     output.end_effector_pose = pose;
 
     // Dynamics once: M and Lambda when a term needs them.
-    const bool need_inertia =
-        p.use_operational_space || p.nullspace.projector == NullspaceProjector::kDynamic;
+    const bool feedforward = p.feedforward.enabled && targets.has_reference_motion;
+    const bool inertia_feedforward = feedforward && p.feedforward.inertia;
+    const bool need_inertia = p.use_operational_space ||
+                              p.nullspace.projector == NullspaceProjector::kDynamic ||
+                              inertia_feedforward;
     if (need_inertia) {
       crba(model, data, q);
       if (!computeTaskSpaceInertia(data.mass_matrix, jacobian, p.operational_space_regularization,
@@ -135,7 +138,6 @@ struct Controller::Impl {
     output.pose_error = error;
     // With feed-forward the damping acts on the velocity error (v - v_ref); without, v_ref is 0
     // and this is the paper's law to the bit.
-    const bool feedforward = p.feedforward.enabled && targets.has_reference_motion;
     TaskReferenceMotion reference;
     if (feedforward) {
       reference = taskReferenceMotion(frame, pose.rotation, targets.reference_twist,
@@ -150,6 +152,10 @@ struct Controller::Impl {
                              terms.task);
     } else {
       cartesianImpedanceTorque(jacobian, wrench, terms.task);
+      // The task's own inertia carried along the reference: J^T Lambda a_ref.
+      if (inertia_feedforward) {
+        terms.task.noalias() += jacobian.transpose() * (inertia.lambda * reference.acceleration);
+      }
     }
 
     // Nullspace: secondary joint impedance towards the reference, projected, bounded by max_tau.

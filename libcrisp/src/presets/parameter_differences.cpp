@@ -118,6 +118,9 @@ std::vector<std::string> parameterDifferences(const ControllerParameters& a,
   fields.emplace_back("crisp.feedforward.enabled", [](auto& x, auto& y) {
     return x.feedforward.enabled == y.feedforward.enabled;
   });
+  fields.emplace_back("crisp.feedforward.inertia", [](auto& x, auto& y) {
+    return x.feedforward.inertia == y.feedforward.inertia;
+  });
   fields.emplace_back("crisp.feedforward.held_target_velocity", [](auto& x, auto& y) {
     return x.feedforward.held_target_velocity == y.feedforward.held_target_velocity;
   });

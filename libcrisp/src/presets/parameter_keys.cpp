@@ -500,6 +500,8 @@ std::vector<KeySpec> buildKeyTable() {
 
   keys.push_back(flag("crisp.feedforward.enabled",
                       [](ControllerParameters& p) -> bool& { return p.feedforward.enabled; }));
+  keys.push_back(flag("crisp.feedforward.inertia",
+                      [](ControllerParameters& p) -> bool& { return p.feedforward.inertia; }));
   keys.push_back(
       flag("crisp.feedforward.held_target_velocity",
            [](ControllerParameters& p) -> bool& { return p.feedforward.held_target_velocity; }));

@@ -131,6 +131,7 @@ std::string presetYaml(const ControllerParameters& p, const Model& model) {
       << "\n";
   out << "  feedforward:\n";
   out << "    enabled: " << boolean(p.feedforward.enabled) << "\n";
+  out << "    inertia: " << boolean(p.feedforward.inertia) << "\n";
   out << "    held_target_velocity: " << boolean(p.feedforward.held_target_velocity) << "\n";
   out << "  trajectory:\n";
   out << "    interpolate_timed_targets: " << boolean(p.trajectory.interpolate_timed_targets)

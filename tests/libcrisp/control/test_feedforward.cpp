@@ -142,6 +142,37 @@ TEST_F(FeedForward, OperationalSpaceCommandsTheReferenceAcceleration) {
   }
 }
 
+// crisp.feedforward.inertia: the impedance adds J^T Lambda a_ref, Lambda = (J M^-1 J^T)^-1
+// computed here with Eigen's inverse.
+TEST_F(FeedForward, InertiaCarriesTheImpedanceAlongTheReferenceAcceleration) {
+  ControllerParameters p = bareParameters(model_);
+  p.task.stiffness << 800, 700, 600, 40, 30, 20;
+  p.task.damping << 60, 50, 40, 3, 2, 1;
+  p.operational_space_regularization = 0.0;
+  p.feedforward.enabled = true;
+  ControllerParameters with_inertia = p;
+  with_inertia.feedforward.inertia = true;
+  Controller velocity_only, carried;
+  velocity_only.configure(model_, p);
+  carried.configure(model_, with_inertia);
+  for (int k = 0; k < 20; ++k) {
+    const VectorX q = randomQ(), qd = randomV(0.5);
+    velocity_only.reset(makeState(q, qd));
+    carried.reset(makeState(q, qd));
+    const Targets targets = movingTarget(q);
+    const VectorX a = velocity_only.update(makeState(q, qd), targets, 1e-3).tau;
+    const VectorX b = carried.update(makeState(q, qd), targets, 1e-3).tau;
+    const Eigen::MatrixXd m = crba(model_, data_, q);
+    const Eigen::MatrixXd j =
+        frameJacobian(model_, data_, q, model_.end_effector, ReferenceFrame::kLocalWorldAligned);
+    const Eigen::MatrixXd lambda = (j * m.inverse() * j.transpose()).inverse();
+    const Eigen::VectorXd expected = j.transpose() * (lambda * targets.reference_acceleration);
+    EXPECT_LT((Eigen::VectorXd(b - a) - expected).cwiseAbs().maxCoeff(),
+              1e-8 * expected.cwiseAbs().maxCoeff())
+        << k;
+  }
+}
+
 // A trajectory's reference is tracked as it is: filter.target_pose (here the operational-space
 // presets' heavy 0.995) does not lag it.
 TEST_F(FeedForward, ASmoothReferenceIsNotFilteredAgain) {

@@ -2,13 +2,15 @@
 // The leader-to-follower coupling of `crisp teleop`, run on the leader's loop thread just
 // before each of its writes (a TickHook of the leader's backend):
 //   1. the virtual operator's hand force (simulation) goes to the leader's plant;
-//   2. the leader's end-effector pose (pose mode) or joints (joint mode) are streamed into
-//      the follower's target mailbox, the one a policy would use, at the stream rate;
+//   2. the leader's end-effector pose and velocity (pose mode: a short trajectory, the
+//      velocity carried forward) or joints (joint mode) are streamed into the follower's
+//      target mailboxes, the ones a policy would use, at the stream rate;
 //   3. the follower's action on its environment goes to the leader law's feedback input;
 //   4. a fault on either arm puts the other into its safe state;
 //   5. tracking, stream and feedback statistics, and a record row per tick.
 // No heap, no lock, no throw, no I/O in any of it.
 #include <cstdint>
+#include <memory>
 #include <optional>
 
 #include "crisp/control/parameters.hpp"
@@ -99,6 +101,7 @@ class TeleopBridge final : public TickHook {
  private:
   void followerWrench() noexcept;
   void stream(double t) noexcept;
+  const loop::TargetTrajectory& leaderMotion(bool every_tick) noexcept;
   void matchLatency() noexcept;
   // The operator's trigger to the leader's gripper, the leader's gripper to the follower's.
   void streamGripper(double t, bool stream_tick) noexcept;
@@ -125,6 +128,7 @@ class TeleopBridge final : public TickHook {
   VectorX leader_q_, leader_qd_;
   Transform leader_pose_;
   Transform streamed_target_;
+  std::unique_ptr<loop::TargetTrajectory> leader_motion_;  // pose mode's stream, reused
   loop::JointTarget joint_target_;
   FeedbackInput feedback_input_;
   Vector6 hand_wrench_ = Vector6::Zero();

@@ -117,6 +117,10 @@ struct FeedForwardParameters {
   // the reference acceleration, Lambda (a_ref + Kp e + Kd (v_ref - v)), and the nullspace the
   // joint reference velocity of a joint trajectory.
   bool enabled = false;
+  // crisp.feedforward.inertia: Cartesian impedance also carries the task's inertia along the
+  // reference, J^T Lambda a_ref (operational space always does): the lag Lambda a / K of an
+  // accelerating target goes, for the price of the mass matrix each tick.
+  bool inertia = false;
   // crisp.feedforward.held_target_velocity: single (held) pose targets get a velocity
   // estimate from their arrivals (their difference over the interval), used as v_ref.
   bool held_target_velocity = false;

@@ -30,6 +30,9 @@ struct TeleopConfig {
   double rate_hz = 1000.0;
   bool joint_mode = false;  // the follower tracks the leader's joints, not its end effector
   double stream_rate_hz = 30.0;
+  // Pose mode: the follower takes the leader's velocity and acceleration into its law
+  // (crisp.feedforward.enabled and .inertia); false: the follower preset's own settings.
+  bool feedforward = true;
   control::FeedbackMode feedback_mode = control::FeedbackMode::kWrench;
   teleop::WrenchSource feedback_source = teleop::WrenchSource::kSensor;
   // The leader preset's feedback term, where given (NAN: the preset's value).
