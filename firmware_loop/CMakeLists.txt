@@ -57,7 +57,8 @@ if(CRISP_DDS)
   find_program(CRISP_IDLC idlc REQUIRED)  # Debian cyclonedds-tools
 endif()
 if(CRISP_DDS AND CRISP_DDS_SOURCES)
-  set(CRISP_IDL_FILES builtin_interfaces std_msgs geometry_msgs sensor_msgs)
+  set(CRISP_IDL_FILES builtin_interfaces std_msgs geometry_msgs sensor_msgs trajectory_msgs
+                      nav_msgs)
   set(CRISP_IDL_OUT ${CMAKE_CURRENT_BINARY_DIR}/idl_generated)
   file(MAKE_DIRECTORY ${CRISP_IDL_OUT})
   set(CRISP_IDL_SOURCES)

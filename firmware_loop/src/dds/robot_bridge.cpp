@@ -20,6 +20,7 @@
 #include "crisp/dds/ros_values.hpp"
 #include "crisp/dds/target_validation.hpp"
 #include "crisp/dds/tick_clock.hpp"
+#include "crisp/dds/trajectory_wire.hpp"
 
 namespace crisp::dds {
 namespace {
@@ -153,9 +154,10 @@ struct RobotBridge::Impl {
         joint_states(participant, participant.topic("joint_states"),
                      EndpointQos{true, 1, false, thisInstance()}),
         tick_clock(l.period()) {
-    const auto subscribe = [&](auto& reader, loop::TargetKind kind, const std::string& name) {
+    const auto subscribe = [&](auto& reader, loop::TargetKind kind, const std::string& name,
+                               const EndpointQos& qos = {}) {
       if (!c.targets.contains(kind)) return;
-      reader.emplace(participant, participant.topic(name));
+      reader.emplace(participant, participant.topic(name), qos);
       statistics_index[static_cast<int>(kind)] = static_cast<int>(statistics.targets.size());
       statistics.targets.push_back({participant.topic(name)});
     };
@@ -165,6 +167,17 @@ struct RobotBridge::Impl {
     subscribe(target_joint, loop::TargetKind::kJoint, c.topics.joint);
     subscribe(target_wrench, loop::TargetKind::kWrench, c.topics.wrench);
     subscribe(target_stiffness, loop::TargetKind::kStiffness, c.topics.stiffness);
+    // Both chunk topics write the trajectory mailbox; the path has a statistics slot of its own.
+    // A few chunks queue (none lost between two takes: each one is checked and counted in
+    // order, the newest wins); the match with a client's QoS is the single targets'.
+    const EndpointQos chunks{true, 8};
+    subscribe(target_joint_trajectory, loop::TargetKind::kTrajectory, c.topics.joint_trajectory,
+              chunks);
+    if (c.targets.contains(loop::TargetKind::kTrajectory)) {
+      target_pose_path.emplace(participant, participant.topic(c.topics.pose_path), chunks);
+      statistics_index[kPathSlot] = static_cast<int>(statistics.targets.size());
+      statistics.targets.push_back({participant.topic(c.topics.pose_path)});
+    }
     // Parameter requests: may queue a few (a client's load then switch), each answered.
     const EndpointQos requests{true, 8};
     const loop::ParameterRequests& r = c.parameter_requests;
@@ -213,6 +226,8 @@ struct RobotBridge::Impl {
     attach(target_wrench);
     attach(target_stiffness);
     attach(target_gripper);
+    attach(target_joint_trajectory);
+    attach(target_pose_path);
     attach(load_parameters);
     attach(switch_preset);
     attach(set_parameters);
@@ -228,12 +243,19 @@ struct RobotBridge::Impl {
   // problem: what validation found beyond the reason's name, kept in the statistics.
   bool admit(int topic, int publishers, InvalidReason reason, const std::string& problem = {});
   void takeTargets();
+  // A chunk: its header stamp (CLOCK_REALTIME) to loop time (zero: nullopt, from arrival), then
+  // read(stamp, now, problem) fills `chunk`; through admit() to the loop.
+  template <class Read>
+  void offerTrajectory(int slot, int publishers, const Stamp& header, Read&& read);
   void takeParameterRequests();
   // Answers on parameter_result and counts; problem empty: applied.
   void answer(const char* request, const nlohmann::json& id, const std::string& problem,
               bool malformed);
   void observeState();
   void publishDue(std::int64_t now);
+  // The tick's own time (its deadline, loop time r.t) on CLOCK_REALTIME: the state messages'
+  // stamp, which a client may send back as a chunk's stamp; now until a tick was observed.
+  Stamp tickStamp(const loop::TickRecord& r) const noexcept;
   void publishPoseGroup(const loop::TickRecord& r);
   void publishJointStates(const loop::TickRecord& r);
   void publishGripper(const loop::TickRecord& r);
@@ -241,6 +263,10 @@ struct RobotBridge::Impl {
   void checkIncompatibleQos();
 
   static constexpr const char* kSource = "DDS topics";
+  // Per-topic slots are the target kinds, and one more for the pose path (kTrajectory's slot
+  // is the joint trajectory's).
+  static constexpr int kPathSlot = loop::kTargetKinds;
+  static constexpr int kTopicSlots = loop::kTargetKinds + 1;
 
   loop::ControlLoop& loop;
   const Model& model;
@@ -255,7 +281,10 @@ struct RobotBridge::Impl {
   std::optional<Reader<WrenchStampedMsg>> target_wrench;
   std::optional<Reader<Float64MultiArrayMsg>> target_stiffness;
   std::optional<Reader<Float64MultiArrayMsg>> target_gripper;  // a gripper and its kind claimed
-  std::array<int, loop::kTargetKinds> statistics_index{-1, -1, -1, -1, -1, -1};
+  std::optional<Reader<JointTrajectoryMsg>> target_joint_trajectory;
+  std::optional<Reader<PathMsg>> target_pose_path;
+  std::array<int, kTopicSlots> statistics_index{-1, -1, -1, -1, -1, -1, -1};
+  loop::TargetTrajectory chunk;  // ~25 KB: read into here, not onto the stack
   // Parameter requests (config.parameter_requests' kinds) and their answers.
   std::optional<Reader<StringMsg>> load_parameters, switch_preset, set_parameters;
   std::optional<Writer<StringMsg>> parameter_result;
@@ -277,9 +306,9 @@ struct RobotBridge::Impl {
   LatencyProbe probe;
   StateSchedule pose_schedule, joint_schedule, gripper_schedule;
   JointStateValue joint_value, gripper_value;
-  std::array<bool, loop::kTargetKinds> rule_reported{};
+  std::array<bool, kTopicSlots> rule_reported{};
   std::int64_t next_qos_check_ns = 0;
-  std::array<std::array<bool, kInvalidReasons>, loop::kTargetKinds> invalid_reported{};
+  std::array<std::array<bool, kInvalidReasons>, kTopicSlots> invalid_reported{};
   BridgeStatistics statistics;
 
   std::thread thread;
@@ -380,6 +409,47 @@ void RobotBridge::Impl::takeTargets() {
       if (admit(topic, publishers, reason, problem)) publisher.publishGripper(command);
     });
   }
+  if (target_joint_trajectory) {
+    publishers = target_joint_trajectory->matchedWriters();
+    target_joint_trajectory->takeEach([&](const JointTrajectoryMsg& message) {
+      const JointTrajectoryValue value = toValue(message);
+      offerTrajectory(static_cast<int>(loop::TargetKind::kTrajectory), publishers, value.stamp,
+                      [&](std::optional<double> stamp, double now, std::string& problem) {
+                        return jointTrajectoryTarget(value, model, stamp, now, chunk, problem);
+                      });
+    });
+  }
+  if (target_pose_path) {
+    publishers = target_pose_path->matchedWriters();
+    target_pose_path->takeEach([&](const PathMsg& message) {
+      const PathValue value = toValue(message);
+      offerTrajectory(kPathSlot, publishers, value.stamp,
+                      [&](std::optional<double> stamp, double now, std::string& problem) {
+                        return pathTarget(value, model, stamp, now, chunk, problem);
+                      });
+    });
+  }
+}
+
+template <class Read>
+void RobotBridge::Impl::offerTrajectory(int slot, int publishers, const Stamp& header,
+                                        Read&& read) {
+  std::string problem;
+  InvalidReason reason = InvalidReason::kBadTrajectory;
+  const bool unstamped = header.sec == 0 && header.nanosec == 0;
+  if (tick_clock.calibrated()) {
+    const double now = tick_clock.loopTime(monotonicNs());
+    const std::optional<double> stamp =
+        unstamped ? std::nullopt
+                  : std::optional<double>(
+                        tick_clock.loopTime(stampNanoseconds(header) - realtimeOffsetNs()));
+    reason = read(stamp, now, problem);
+  } else if (unstamped) {
+    reason = read(std::nullopt, -1.0, problem);
+  } else {
+    problem = "header.stamp: the robot's clock is not known yet (no loop tick seen)";
+  }
+  if (admit(slot, publishers, reason, problem)) publisher.publishTrajectory(chunk);
 }
 
 void RobotBridge::Impl::answer(const char* request, const nlohmann::json& id,
@@ -548,6 +618,8 @@ void RobotBridge::Impl::checkIncompatibleQos() {
   check(target_wrench, 2);
   check(target_stiffness, 3);
   check(target_gripper, static_cast<int>(loop::TargetKind::kGripper));
+  check(target_joint_trajectory, static_cast<int>(loop::TargetKind::kTrajectory));
+  check(target_pose_path, kPathSlot);
 }
 
 void RobotBridge::Impl::observeState() {
@@ -589,9 +661,14 @@ void RobotBridge::Impl::countPublication(int state_index, bool ok, bool matched)
   if (matched) ++s.published_while_matched;
 }
 
+Stamp RobotBridge::Impl::tickStamp(const loop::TickRecord& r) const noexcept {
+  if (!tick_clock.calibrated()) return stampNow();
+  return stampFromNanoseconds(tick_clock.wakeTime(r.tick, 0.0) + realtimeOffsetNs());
+}
+
 void RobotBridge::Impl::publishPoseGroup(const loop::TickRecord& r) {
   const int n = r.dof;
-  const Stamp stamp = stampNow();
+  const Stamp stamp = tickStamp(r);
   PoseValue pose{stamp,
                  model.base_frame,
                  {r.ee_position[0], r.ee_position[1], r.ee_position[2]},
@@ -622,7 +699,7 @@ void RobotBridge::Impl::publishPoseGroup(const loop::TickRecord& r) {
 }
 
 void RobotBridge::Impl::publishJointStates(const loop::TickRecord& r) {
-  joint_value.stamp = stampNow();
+  joint_value.stamp = tickStamp(r);
   for (int i = 0; i < r.dof; ++i) {
     joint_value.position[i] = r.q[i];
     joint_value.velocity[i] = r.qd[i];
@@ -633,7 +710,7 @@ void RobotBridge::Impl::publishJointStates(const loop::TickRecord& r) {
 
 void RobotBridge::Impl::publishGripper(const loop::TickRecord& r) {
   if ((r.flags & loop::kLoopFlagGripper) == 0) return;  // not a gripper's record (yet)
-  gripper_value.stamp = stampNow();
+  gripper_value.stamp = tickStamp(r);
   gripperJointState(r, gripper_value);
   countPublication(4, write(*gripper_states, gripper_value), gripper_states->matchedReaders() > 0);
   countPublication(

@@ -2,6 +2,8 @@
 
 #include <time.h>
 
+#include <cmath>
+
 namespace crisp::dds {
 namespace {
 
@@ -81,6 +83,30 @@ ArrayValue toValue(const Float64MultiArrayMsg& m) { return {toVector(m.data)}; }
 
 std::string toValue(const StringMsg& m) { return m.data != nullptr ? m.data : ""; }
 
+JointTrajectoryValue toValue(const JointTrajectoryMsg& m) {
+  JointTrajectoryValue value;
+  value.stamp = toStamp(m.header.stamp);
+  value.frame_id = frameOf(m.header);
+  for (std::uint32_t i = 0; m.joint_names._buffer != nullptr && i < m.joint_names._length; ++i)
+    value.joint_names.emplace_back(m.joint_names._buffer[i] != nullptr ? m.joint_names._buffer[i]
+                                                                       : "");
+  for (std::uint32_t i = 0; m.points._buffer != nullptr && i < m.points._length; ++i) {
+    const trajectory_msgs_msg_dds__JointTrajectoryPoint_& p = m.points._buffer[i];
+    value.points.push_back({toVector(p.positions), toVector(p.velocities),
+                            p.time_from_start.sec + 1e-9 * p.time_from_start.nanosec});
+  }
+  return value;
+}
+
+PathValue toValue(const PathMsg& m) {
+  PathValue value;
+  value.stamp = toStamp(m.header.stamp);
+  value.frame_id = frameOf(m.header);
+  for (std::uint32_t i = 0; m.poses._buffer != nullptr && i < m.poses._length; ++i)
+    value.poses.push_back(toValue(m.poses._buffer[i]));
+  return value;
+}
+
 bool write(Writer<PoseStampedMsg>& writer, const PoseValue& v) {
   PoseStampedMsg m{};
   fillHeader(m.header, v.stamp, v.frame_id);
@@ -137,6 +163,50 @@ bool write(Writer<Float64MultiArrayMsg>& writer, const ArrayValue& v) {
 bool write(Writer<StringMsg>& writer, const std::string& data) {
   StringMsg m{};
   m.data = const_cast<char*>(data.c_str());
+  return writer.write(m);
+}
+
+bool write(Writer<JointTrajectoryMsg>& writer, const JointTrajectoryValue& v) {
+  static const std::vector<double> kNone;
+  JointTrajectoryMsg m{};
+  fillHeader(m.header, v.stamp, v.frame_id);
+  std::vector<char*> names;
+  names.reserve(v.joint_names.size());
+  for (const std::string& n : v.joint_names) names.push_back(const_cast<char*>(n.c_str()));
+  m.joint_names._maximum = m.joint_names._length = static_cast<std::uint32_t>(names.size());
+  m.joint_names._buffer = names.data();
+  m.joint_names._release = false;
+  std::vector<trajectory_msgs_msg_dds__JointTrajectoryPoint_> points(v.points.size());
+  for (std::size_t i = 0; i < v.points.size(); ++i) {
+    const JointTrajectoryPointValue& p = v.points[i];
+    points[i].positions = viewOf(p.positions);
+    points[i].velocities = viewOf(p.velocities);
+    points[i].accelerations = viewOf(kNone);
+    points[i].effort = viewOf(kNone);
+    const std::int64_t ns = static_cast<std::int64_t>(std::llround(p.time_from_start_s * 1e9));
+    points[i].time_from_start.sec = static_cast<std::int32_t>(ns / 1'000'000'000);
+    points[i].time_from_start.nanosec = static_cast<std::uint32_t>(ns % 1'000'000'000);
+  }
+  m.points._maximum = m.points._length = static_cast<std::uint32_t>(points.size());
+  m.points._buffer = points.data();
+  m.points._release = false;
+  return writer.write(m);
+}
+
+bool write(Writer<PathMsg>& writer, const PathValue& v) {
+  PathMsg m{};
+  fillHeader(m.header, v.stamp, v.frame_id);
+  std::vector<PoseStampedMsg> poses(v.poses.size());
+  for (std::size_t i = 0; i < v.poses.size(); ++i) {
+    const PoseValue& p = v.poses[i];
+    fillHeader(poses[i].header, p.stamp, p.frame_id);
+    poses[i].pose.position = {p.position[0], p.position[1], p.position[2]};
+    poses[i].pose.orientation = {p.quaternion[0], p.quaternion[1], p.quaternion[2],
+                                 p.quaternion[3]};
+  }
+  m.poses._maximum = m.poses._length = static_cast<std::uint32_t>(poses.size());
+  m.poses._buffer = poses.data();
+  m.poses._release = false;
   return writer.write(m);
 }
 

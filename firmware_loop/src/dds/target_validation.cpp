@@ -39,6 +39,8 @@ const char* invalidReasonName(InvalidReason reason) {
       return "asymmetric_stiffness";
     case InvalidReason::kGripperOutOfRange:
       return "gripper_out_of_range";
+    case InvalidReason::kBadTrajectory:
+      return "bad_trajectory";
   }
   return "none";
 }

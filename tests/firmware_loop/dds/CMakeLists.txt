@@ -14,3 +14,10 @@ if(TARGET crisp_dds)
   crisp_add_test(test_dds_gripper test_dds_gripper.cpp)
   target_link_libraries(test_dds_gripper PRIVATE crisp::dds)
 endif()
+
+# Action chunks (JointTrajectory, Path): the loop on the MuJoCo plant paced at 1 kHz, its
+# bridge and a policy made from the message definitions, on loopback.
+if(TARGET crisp_dds)
+  crisp_add_test(test_dds_trajectory test_dds_trajectory.cpp)
+  target_link_libraries(test_dds_trajectory PRIVATE crisp::dds crisp::presets)
+endif()

@@ -291,7 +291,7 @@ TEST(DdsGripper, ARobotWithoutAGripperHasNoGripperTopics) {
     EXPECT_EQ(topic.find("gripper"), std::string::npos) << topic;
   for (const auto& [topic, value] : statistics["states"].items())
     EXPECT_EQ(topic.find("gripper"), std::string::npos) << topic;
-  EXPECT_EQ(statistics["targets"].size(), 4u);
+  EXPECT_EQ(statistics["targets"].size(), 6u);  // pose, joint, wrench, stiffness and two chunks
 }
 
 }  // namespace

@@ -51,8 +51,11 @@ struct SimLoop {
 
   VectorX home = fr3Home();
 
-  // The arm starts at rest at `start` (the plant's home; default: the FR3's).
-  explicit SimLoop(const std::string& preset_name, const VectorX& start = fr3Home()) : home(start) {
+  // The arm starts at rest at `start` (the plant's home; default: the FR3's). real_time: paced
+  // at 1 kHz (for a client across DDS) instead of as fast as possible.
+  explicit SimLoop(const std::string& preset_name, const VectorX& start = fr3Home(),
+                   bool real_time = false)
+      : home(start) {
     preset =
         presets::loadRobotPreset(std::string(CRISP_DATA_DIR) + "/robots/fr3", preset_name, model);
     controller.configure(model, preset.parameters);
@@ -61,7 +64,7 @@ struct SimLoop {
     options.friction = true;
     options.true_friction = preset.parameters.friction;
     options.home = home;
-    options.free_running = true;
+    options.free_running = !real_time;
     plant = std::make_unique<sim::MujocoPlant>(robotFile("fr3", ".xml"), model, options);
     loop::BackendState initial;
     initial.q = home;
@@ -71,7 +74,7 @@ struct SimLoop {
     law = std::make_unique<loop::ControllerLaw>(controller);
     config.safety.safe_damping = (VectorX(7) << 10, 10, 10, 10, 1, 1, 0.5).finished();
     config.log_capacity = 1 << 14;
-    config.wait_for_log_space = true;  // free-running: every record kept
+    config.wait_for_log_space = !real_time;  // free-running: every record kept
   }
 
   Transform homePose() const {

@@ -5,8 +5,10 @@
 
 #include "builtin_interfaces.h"
 #include "geometry_msgs.h"
+#include "nav_msgs.h"
 #include "sensor_msgs.h"
 #include "std_msgs.h"
+#include "trajectory_msgs.h"
 
 namespace crisp::dds {
 
@@ -16,6 +18,8 @@ using WrenchStampedMsg = geometry_msgs_msg_dds__WrenchStamped_;
 using JointStateMsg = sensor_msgs_msg_dds__JointState_;
 using Float64MultiArrayMsg = std_msgs_msg_dds__Float64MultiArray_;
 using StringMsg = std_msgs_msg_dds__String_;
+using JointTrajectoryMsg = trajectory_msgs_msg_dds__JointTrajectory_;
+using PathMsg = nav_msgs_msg_dds__Path_;
 
 template <class Message>
 struct MessageType;
@@ -53,6 +57,16 @@ struct MessageType<Float64MultiArrayMsg> {
 template <>
 struct MessageType<StringMsg> {
   static const dds_topic_descriptor_t* descriptor() { return &std_msgs_msg_dds__String__desc; }
+};
+template <>
+struct MessageType<JointTrajectoryMsg> {
+  static const dds_topic_descriptor_t* descriptor() {
+    return &trajectory_msgs_msg_dds__JointTrajectory__desc;
+  }
+};
+template <>
+struct MessageType<PathMsg> {
+  static const dds_topic_descriptor_t* descriptor() { return &nav_msgs_msg_dds__Path__desc; }
 };
 
 // The DDS type name of a message, e.g. "geometry_msgs::msg::dds_::PoseStamped_".

@@ -6,8 +6,14 @@
 //   in:  <ns>/target_pose (PoseStamped), target_joint (JointState), target_wrench
 //        (WrenchStamped), target_stiffness (Float64MultiArray, 6 or 36 values), under the
 //        names of the running preset (topics.*, variable_stiffness.topic: BridgeConfig::topics)
+//        action chunks (loop::TargetTrajectory, the trajectory mailbox):
+//        <ns>/target_joint_trajectory (trajectory_msgs/JointTrajectory) and target_pose_path
+//        (nav_msgs/Path), header stamps on CLOCK_REALTIME mapped to loop time (zero: from
+//        arrival), refused with loop::trajectoryProblem's reason (trajectory_wire.hpp)
 //   out: <ns>/current_pose (PoseStamped), current_twist (TwistStamped), external_wrench
-//        (WrenchStamped) at pose_rate_hz; joint_states (JointState) at joint_rate_hz
+//        (WrenchStamped) at pose_rate_hz; joint_states (JointState) at joint_rate_hz, each
+//        stamped with its tick's own time (its deadline) on CLOCK_REALTIME: a chunk computed
+//        from a state carries that stamp back
 //   the gripper, when the loop runs one (ControlLoop::gripper()), in crisp_py's convention
 //        (gripper_wire.hpp): in <ns>/gripper/gripper_position_controller/commands
 //        (Float64MultiArray; refused beyond the gripper's range, speed or force, counted with

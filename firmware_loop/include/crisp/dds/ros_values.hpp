@@ -48,6 +48,26 @@ struct JointStateValue {
   std::vector<double> effort;
 };
 
+// trajectory_msgs/JointTrajectory: a joint chunk. Accelerations and efforts are not read.
+struct JointTrajectoryPointValue {
+  std::vector<double> positions;
+  std::vector<double> velocities;  // empty: none
+  double time_from_start_s = 0.0;  // builtin_interfaces/Duration in seconds
+};
+struct JointTrajectoryValue {
+  Stamp stamp;
+  std::string frame_id;
+  std::vector<std::string> joint_names;  // empty: the robot's joint order
+  std::vector<JointTrajectoryPointValue> points;
+};
+
+// nav_msgs/Path: a pose chunk (each pose's own stamp its time).
+struct PathValue {
+  Stamp stamp;
+  std::string frame_id;
+  std::vector<PoseValue> poses;
+};
+
 // std_msgs/Float64MultiArray's data; the layout is written as one dimension.
 struct ArrayValue {
   std::vector<double> data;
@@ -59,6 +79,8 @@ WrenchValue toValue(const WrenchStampedMsg& message);
 JointStateValue toValue(const JointStateMsg& message);
 ArrayValue toValue(const Float64MultiArrayMsg& message);
 std::string toValue(const StringMsg& message);  // std_msgs/String's data
+JointTrajectoryValue toValue(const JointTrajectoryMsg& message);
+PathValue toValue(const PathMsg& message);
 
 // Each write fills the C type with pointers into the value (valid during the call) and
 // returns false if DDS refused it.
@@ -68,5 +90,7 @@ bool write(Writer<WrenchStampedMsg>& writer, const WrenchValue& value);
 bool write(Writer<JointStateMsg>& writer, const JointStateValue& value);
 bool write(Writer<Float64MultiArrayMsg>& writer, const ArrayValue& value);
 bool write(Writer<StringMsg>& writer, const std::string& data);
+bool write(Writer<JointTrajectoryMsg>& writer, const JointTrajectoryValue& value);
+bool write(Writer<PathMsg>& writer, const PathValue& value);
 
 }  // namespace crisp::dds

@@ -20,8 +20,9 @@ enum class InvalidReason {
   kJointVelocityTooLarge,  // a velocity target beyond the joint's URDF velocity limit
   kAsymmetricStiffness,    // a 36-value stiffness whose 6x6 matrix is not symmetric (1e-6)
   kGripperOutOfRange,      // a gripper opening, speed or force beyond the gripper's figures
+  kBadTrajectory,  // a chunk the loop cannot take (loop::trajectoryProblem: times, limits, size)
 };
-inline constexpr int kInvalidReasons = 10;
+inline constexpr int kInvalidReasons = 11;
 const char* invalidReasonName(InvalidReason reason);
 
 InvalidReason poseTarget(const PoseValue& value, Transform& out);

@@ -18,6 +18,10 @@ class TickClock {
   bool calibrated() const noexcept { return calibrated_; }
   // CLOCK_MONOTONIC time at which tick `tick` woke (its deadline plus its wake-up latency).
   std::int64_t wakeTime(std::uint64_t tick, double wakeup_us) const noexcept;
+  // The loop time (TickRecord::t, tick * period) of a CLOCK_MONOTONIC instant: wakeTime's inverse.
+  double loopTime(std::int64_t monotonic_ns) const noexcept {
+    return 1e-9 * static_cast<double>(monotonic_ns - origin_ns_);
+  }
 
  private:
   std::int64_t period_ns_;
