@@ -90,28 +90,42 @@ TEST(TeleopCli, SummaryHasEveryContractKey) {
 }
 
 // Free motion (the default circle, 10 cm radius, 4 s a turn: 16 cm/s): the follower tracks
-// the operator-driven leader. Its Cartesian impedance (600 N/m, 60 N s/m, damping against
-// the absolute velocity) lags a target moving at v by about (d / k) v = 16 mm; at 30 Hz the
-// target is moreover a staircase held 33 ms, adding up to v / 30 Hz = 5 mm.
+// the operator-driven leader. The leader's motion reaches it as short trajectories (pose and
+// velocity) and its law takes the velocity and the task's inertia along (crisp.feedforward):
+// within 3 mm RMS at 30 Hz and every tick. Without (--no-feedforward: the paper's law, damping
+// against the absolute velocity) the Cartesian impedance (600 N/m, 60 N s/m) lags a target
+// moving at v by about (d / k) v = 16 mm.
 TEST(TeleopCli, FollowerTracksTheLeaderAt30HzAndAtEveryTick) {
   const nlohmann::json at30 = teleop("fr3:sim fr3:sim --duration 6");
   const nlohmann::json every = teleop("fr3:sim fr3:sim --duration 6 --stream-rate 0");
+  const nlohmann::json paper = teleop("fr3:sim fr3:sim --duration 6 --no-feedforward");
   for (const nlohmann::json* j : {&at30, &every}) {
     EXPECT_TRUE((*j)["faults"].empty());
-    EXPECT_LT((*j)["follower_tracking"]["position_rms_m"].get<double>(), 0.025);
-    EXPECT_LT((*j)["follower_tracking"]["position_max_m"].get<double>(), 0.04);
-    EXPECT_LT((*j)["follower_tracking"]["rotation_rms_rad"].get<double>(), 0.05);
+    EXPECT_LT((*j)["follower_tracking"]["position_rms_m"].get<double>(), 0.003);
+    EXPECT_LT((*j)["follower_tracking"]["position_max_m"].get<double>(), 0.006);
+    EXPECT_LT((*j)["follower_tracking"]["rotation_rms_rad"].get<double>(), 0.02);
     EXPECT_LT((*j)["contact"]["follower_force_max_n"].get<double>(), 1e-6);  // free space
     EXPECT_LT((*j)["stream"]["latency_ms"].get<double>(), 3.0);
   }
+  EXPECT_GT(paper["follower_tracking"]["position_rms_m"].get<double>(), 0.010);
+  EXPECT_LT(paper["follower_tracking"]["position_rms_m"].get<double>(), 0.025);
   // The stream runs at the rate asked for, in simulated time.
   EXPECT_NEAR(at30["stream"]["rate_hz"].get<double>(), 30.0, 1.0);
   EXPECT_NEAR(every["stream"]["rate_hz"].get<double>(), 1000.0, 5.0);
-  // Streaming every tick removes the staircase: tighter tracking.
-  EXPECT_LT(every["follower_tracking"]["position_rms_m"].get<double>(),
-            at30["follower_tracking"]["position_rms_m"].get<double>());
   // The leader really moved (the test would be empty otherwise): the hand needed force.
   EXPECT_GT(at30["operator"]["hand_force_max_n"].get<double>(), 1.0);
+}
+
+// Teleoperated pick and place on the table-cube scene: the operator goes down to the
+// follower's cube, triggers, lifts, carries and releases. The follower's hand closes on the
+// cube and holds it with the continuous grasp force through the carry.
+TEST(TeleopCli, TheFollowerPicksTheCubeTheOperatorReachesFor) {
+  const nlohmann::json j =
+      teleop("fr3:sim fr3:sim --scene table-cube --operator pick-place --duration 14");
+  EXPECT_TRUE(j["faults"].empty());
+  const nlohmann::json& g = j["gripper"];
+  EXPECT_GE(g["follower_grasp_force_max_n"].get<double>(), 60.0);  // 70 N continuous
+  EXPECT_GE(g["follower_held_s"].get<double>(), 1.5);               // lifted and carried
 }
 
 // SIGINT in the middle of the operator's circle, in real time: both arms in the safe state's
