@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "crisp/algorithms/lie.hpp"
+#include "crisp/loop/target_stream.hpp"
 #include "sim_loop_support.hpp"
 
 namespace crisp::loop {
@@ -73,6 +74,64 @@ TEST(LoopTrajectory, ChunksWithFeedForwardTrackThePathWithinHalfAMillimetre) {
     EXPECT_LE(on.reference_velocity_jump, 0.01 + 1e-9) << preset;
     EXPECT_GT(on.statistics.trajectory_points_skipped, 0u);  // latency: past points skipped
   }
+}
+
+// The same policy as JSON lines, each chunk one {"trajectory": ...} line handled at its arrival
+// (on the loop thread here, so that the run is repeatable): the stream's parsing, checks and
+// publishing end to end.
+TEST(LoopTrajectory, ChunksAsJsonLinesTrackThePath) {
+  test::SimLoop sim("cartesian_impedance");
+  control::ControllerParameters p = sim.preset.parameters;
+  p.feedforward.enabled = true;
+  sim.controller.setParameters(p);
+  ChunkPolicyOptions chunks;
+  chunks.duration_s = 6.0;
+  const Transform start = sim.homePose();
+  const TargetSchedule policy = demoChunkSchedule("figure-eight", start, chunks);
+  std::vector<std::pair<double, std::string>> lines;
+  for (const ScheduledTarget& arrival : policy.samples()) {
+    const TargetTrajectory& chunk = *arrival.trajectory;
+    std::string line =
+        "{\"trajectory\": {\"stamp\": " + std::to_string(chunk.stamp) + ", \"points\": [";
+    for (int i = 0; i < chunk.size; ++i) {
+      const TrajectoryPoint& point = chunk.points[static_cast<std::size_t>(i)];
+      const Eigen::Quaterniond q(point.pose.rotation);
+      char text[256];
+      std::snprintf(text, sizeof text,
+                    "%s{\"t\": %.17g, \"pose\": [%.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %.17g]}",
+                    i ? ", " : "", point.t, point.pose.translation.x(), point.pose.translation.y(),
+                    point.pose.translation.z(), q.x(), q.y(), q.z(), q.w());
+      line += text;
+    }
+    lines.emplace_back(arrival.t, line + "]}}");
+  }
+  sim.config.max_ticks = 6000;
+  ControlLoop loop(sim.model, *sim.backend, *sim.law, sim.config);
+  TargetStream stream(-1, "stdin", loop);
+  std::size_t next = 0;
+  std::string first_error;
+  sim.backend->on_read = [&](long tick, BackendState&) {
+    const double t = static_cast<double>(tick) * 1e-3;
+    for (; next < lines.size() && lines[next].first <= t; ++next) {
+      const std::string error = stream.handleLine(lines[next].second, static_cast<int>(next + 1));
+      if (!error.empty() && first_error.empty()) first_error = error;
+    }
+  };
+  const std::vector<TickRecord> records = sim.run(loop);
+  EXPECT_EQ(first_error, "");
+  double sum_sq = 0.0;
+  int n = 0;
+  for (const TickRecord& r : records) {
+    if (r.t < 1.0) continue;
+    sum_sq += (Vector3d(r.ee_position[0], r.ee_position[1], r.ee_position[2]) -
+               demoPathPose("figure-eight", start, r.t).translation)
+                  .squaredNorm();
+    ++n;
+  }
+  const double rms = std::sqrt(sum_sq / n);
+  std::printf("chunks as JSON lines: %.3f mm rms from the path\n", rms * 1e3);
+  EXPECT_LT(rms, 0.5e-3);
+  EXPECT_GT(loop.statistics().targets_received[static_cast<int>(TargetKind::kTrajectory)], 50u);
 }
 
 TEST(LoopTrajectory, AnInterpolatedScriptFollowsItsSamplesInsteadOfHoldingThem) {
