@@ -46,8 +46,16 @@ set(CRISP_TEST_SUPPORT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/support)
 # (where tests are otherwise compiled at -O0 or -O1), for tests whose own code does the heavy
 # work; those compile without the shared header, which is built at the tests' level (GCC 12
 # crashes on a header built at -O1 used at -O3; clang refuses one from -O0 at -O1).
+# The tests that render offscreen with Mesa (the simulated cameras) run without LeakSanitizer
+# under AddressSanitizer: Mesa's driver leaks at eglTerminate and is unloaded there, so its
+# frames are "<unknown module>" and no suppression can name them (tests/sanitizers.md).
+set(CRISP_RENDERING_TEST_ENVIRONMENT)
+if(CRISP_SANITIZE MATCHES "address")
+  set(CRISP_RENDERING_TEST_ENVIRONMENT ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()
+
 function(crisp_add_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "OPTIMIZED" "" "WHOLE_SUITES")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "OPTIMIZED" "" "WHOLE_SUITES;ENVIRONMENT")
   add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE GTest::gtest_main crisp::core crisp::sim)
   if(arg_OPTIMIZED AND CRISP_TEST_OPTIMIZATION)
@@ -65,11 +73,16 @@ function(crisp_add_test name)
     list(JOIN arg_WHOLE_SUITES ".*:" whole)
     set(filter "-${whole}.*")
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${filter}" PROPERTIES LABELS unit)
+  set(environment)
+  if(arg_ENVIRONMENT)
+    set(environment ENVIRONMENT "${arg_ENVIRONMENT}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${filter}" PROPERTIES LABELS unit
+                       ${environment})
   foreach(suite ${arg_WHOLE_SUITES})
     add_test(NAME ${suite} COMMAND ${name} --gtest_filter=${suite}.*)
     # Long: started first, so a parallel ctest does not end on it alone.
-    set_tests_properties(${suite} PROPERTIES LABELS unit COST 100)
+    set_tests_properties(${suite} PROPERTIES LABELS unit COST 100 ${environment})
   endforeach()
 endfunction()
 

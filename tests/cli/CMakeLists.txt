@@ -53,7 +53,7 @@ target_link_libraries(test_identify_cli PRIVATE crisp::identify crisp::presets)
 crisp_add_binary_test(test_teleop_cli test_teleop_cli.cpp)
 
 # The simulator's cameras: listed by crisp info, chosen with --camera, rendered into episodes.
-crisp_add_binary_test(test_camera_cli test_camera_cli.cpp)
+crisp_add_binary_test(test_camera_cli test_camera_cli.cpp ${CRISP_RENDERING_TEST_ENVIRONMENT})
 
 # `crisp record` and `crisp run --record-episodes` (--fast), the files read back by h5py.
 crisp_add_binary_test(test_record_cli test_record_cli.cpp)

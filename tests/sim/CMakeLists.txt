@@ -17,6 +17,6 @@ target_link_libraries(test_plant_gripper PRIVATE yaml-cpp)
 
 # The simulator's cameras, rendered offscreen (PNG files of them on request).
 find_package(ZLIB REQUIRED)
-crisp_add_test(test_camera_renderer test_camera_renderer.cpp)
+crisp_add_test(test_camera_renderer test_camera_renderer.cpp ${CRISP_RENDERING_TEST_ENVIRONMENT})
 target_include_directories(test_camera_renderer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(test_camera_renderer PRIVATE yaml-cpp ZLIB::ZLIB mujoco::mujoco)

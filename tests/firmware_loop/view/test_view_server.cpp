@@ -9,10 +9,16 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "crisp/sanitizer_build.hpp"
 #include "crisp/view/origin_check.hpp"
 #include "crisp/view/view_address.hpp"
 #include "crisp/view/view_server.hpp"
 #include "websocket_client.hpp"
+
+#if CRISP_ADDRESS_SANITIZER || CRISP_THREAD_SANITIZER
+// The sanitizers' allocator: the bytes the program's live blocks hold.
+extern "C" std::size_t __sanitizer_get_current_allocated_bytes();
+#endif
 
 namespace crisp::view {
 namespace {
@@ -187,12 +193,19 @@ TEST(ViewServer, ControlMessagesGoToTheHandlerAndItsRefusalBack) {
                                             R"({"type":"control","a":2})"}));
 }
 
+// The memory the process holds, in kB: its resident pages; under a sanitizer its live heap
+// instead, since freed blocks wait in the sanitizer's quarantine (resident, not reused) and
+// every frame's text then added to the resident pages as if the server had kept it.
 long residentKb() {
+#if CRISP_ADDRESS_SANITIZER || CRISP_THREAD_SANITIZER
+  return static_cast<long>(__sanitizer_get_current_allocated_bytes() / 1024);
+#else
   std::ifstream status("/proc/self/status");
   std::string line;
   while (std::getline(status, line))
     if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
   return -1;
+#endif
 }
 
 // A page that stops reading: its socket fills, then it gets no more frames (skipped), the
