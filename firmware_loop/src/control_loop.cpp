@@ -454,9 +454,11 @@ void ControlLoop::startTrajectory(const TargetTrajectory& trajectory, double now
   } else if (trajectory.space == TrajectorySpace::kPose) {
     from.pose = law_reference_pose_;
     from.twist = targets_.has_reference_motion ? targets_.reference_twist : Vector6::Zero();
+    from.acceleration.setZero();
   } else {
     from.q = targets_.q;
     from.qd = targets_.qd.size() == n ? targets_.qd : VectorX(VectorX::Zero(n));
+    from.qdd = VectorX::Zero(n);
   }
   stats_.trajectory_points_skipped +=
       static_cast<std::uint64_t>(reference_.start(trajectory, now, from, reference_limits_));

@@ -40,15 +40,43 @@ Hermite hermite(double s) noexcept {
           12 * s - 6,          6 * s - 4,          -12 * s + 6,      6 * s - 2};
 }
 
+// Quintic Hermite basis at s in [0, 1] (position, velocity, acceleration at both ends:
+// x0, h v0, h^2 a0, h^2 a1, h v1, x1) and its first two derivatives in s.
+struct Quintic {
+  std::array<double, 6> p, d, a;
+};
+
+Quintic quintic(double s) noexcept {
+  const double s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
+  return {
+      {1 - 10 * s3 + 15 * s4 - 6 * s5, s - 6 * s3 + 8 * s4 - 3 * s5,
+       0.5 * s2 - 1.5 * s3 + 1.5 * s4 - 0.5 * s5, 0.5 * s3 - s4 + 0.5 * s5,
+       -4 * s3 + 7 * s4 - 3 * s5, 10 * s3 - 15 * s4 + 6 * s5},
+      {-30 * s2 + 60 * s3 - 30 * s4, 1 - 18 * s2 + 32 * s3 - 15 * s4,
+       s - 4.5 * s2 + 6 * s3 - 2.5 * s4, 1.5 * s2 - 4 * s3 + 2.5 * s4, -12 * s2 + 28 * s3 - 15 * s4,
+       30 * s2 - 60 * s3 + 30 * s4},
+      {-60 * s + 180 * s2 - 120 * s3, -36 * s + 96 * s2 - 60 * s3, 1 - 9 * s + 18 * s2 - 10 * s3,
+       3 * s - 12 * s2 + 10 * s3, -24 * s + 84 * s2 - 60 * s3, 60 * s - 180 * s2 + 120 * s3}};
+}
+
 }  // namespace
 
-double ReferenceTrajectory::segmentAcceleration(const Knot& x0, const Knot& v0, const Knot& x1,
-                                                const Knot& v1, double h) const noexcept {
-  // The acceleration of a cubic is linear in s: its largest is at an end.
+ReferenceTrajectory::Knot ReferenceTrajectory::cubicStartAcceleration(
+    const Knot& x0, const Knot& m0, const Knot& x1, const Knot& m1, double h) noexcept {
+  return (6.0 * (x1 - x0) - 4.0 * h * m0 - 2.0 * h * m1) / (h * h);
+}
+
+double ReferenceTrajectory::segmentAcceleration(const Knot& x0, const Knot& v0, const Knot& a0,
+                                                const Knot& x1, const Knot& v1, const Knot& a1,
+                                                double h) const noexcept {
+  // The quintic's acceleration is a cubic in s: sampled finely enough to bound it within 1 %.
+  constexpr int kSamples = 32;
   double largest = 0.0;
-  for (const double s : {0.0, 1.0}) {
-    const Hermite b = hermite(s);
-    const Knot a = (b.a00 * x0 + b.a10 * h * v0 + b.a01 * x1 + b.a11 * h * v1) / (h * h);
+  for (int i = 0; i <= kSamples; ++i) {
+    const Quintic b = quintic(static_cast<double>(i) / kSamples);
+    const Knot a = (b.a[0] * x0 + b.a[1] * h * v0 + b.a[2] * h * h * a0 + b.a[3] * h * h * a1 +
+                    b.a[4] * h * v1 + b.a[5] * x1) /
+                   (h * h);
     if (space_ == TrajectorySpace::kPose) {
       largest = std::max({largest, a.head<3>().norm(), a.segment<3>(3).norm()});
     } else {
@@ -116,12 +144,18 @@ int ReferenceTrajectory::start(const TargetTrajectory& trajectory, double now,
   times_[0] = now;
   positions_[0].resize(dimension_);
   velocities_[0].resize(dimension_);
+  // At phi = 0 the rotation vector's rates are the angular ones in the anchor's axes (the rate
+  // of J_l there is skew(phi') / 2, which leaves phi' itself unchanged).
+  start_acceleration_.resize(dimension_);
   if (pose) {
     positions_[0] << from.pose.translation, Vector3d::Zero();
     velocities_[0] << from.twist.head<3>(), anchor_.transpose() * from.twist.tail<3>();
+    start_acceleration_ << from.acceleration.head<3>(),
+        anchor_.transpose() * from.acceleration.tail<3>();
   } else {
     positions_[0] = from.q;
     velocities_[0] = from.qd.size() == dimension_ ? from.qd : Knot(Knot::Zero(dimension_));
+    start_acceleration_ = from.qdd.size() == dimension_ ? from.qdd : Knot(Knot::Zero(dimension_));
   }
 
   // The first point to head for: ahead by min_lead, and reachable within max_acceleration.
@@ -133,11 +167,21 @@ int ReferenceTrajectory::start(const TargetTrajectory& trajectory, double now,
     first = count - 1;
     arrival_shift = now + limits.min_lead - point_times_[static_cast<std::size_t>(first)];
   }
+  // The first segment ends with the acceleration the next one starts with (at rest: none).
+  const auto endAcceleration = [&](int k) {
+    const std::size_t i = static_cast<std::size_t>(k);
+    if (k + 1 >= count) return Knot(Knot::Zero(dimension_));
+    return cubicStartAcceleration(point_positions_[i], point_velocities_[i],
+                                  point_positions_[i + 1], point_velocities_[i + 1],
+                                  point_times_[i + 1] - point_times_[i]);
+  };
   while (true) {
     const std::size_t k = static_cast<std::size_t>(first);
     const double h = point_times_[k] + arrival_shift - now;
-    if (segmentAcceleration(positions_[0], velocities_[0], point_positions_[k],
-                            point_velocities_[k], h) <= limits.max_acceleration) {
+    first_knot_acceleration_ = endAcceleration(first);
+    if (segmentAcceleration(positions_[0], velocities_[0], start_acceleration_, point_positions_[k],
+                            point_velocities_[k], first_knot_acceleration_,
+                            h) <= limits.max_acceleration) {
       break;
     }
     if (first + 1 < count) {
@@ -176,11 +220,26 @@ void ReferenceTrajectory::evaluateKnots(double t, Knot& x, Knot& v, Knot& a) noe
   const std::size_t k = segment_;
   const double h = times_[k + 1] - times_[k];
   const double s = std::clamp((t - times_[k]) / h, 0.0, 1.0);
-  const Hermite b = hermite(s);
   const Knot& x0 = positions_[k];
   const Knot& x1 = positions_[k + 1];
   const Knot& m0 = velocities_[k];
   const Knot& m1 = velocities_[k + 1];
+  if (k == 0) {  // the quintic from the switch
+    const Quintic q = quintic(s);
+    const Knot& a0 = start_acceleration_;
+    const Knot& a1 = first_knot_acceleration_;
+    const double h2 = h * h;
+    x = q.p[0] * x0 + q.p[1] * h * m0 + q.p[2] * h2 * a0 + q.p[3] * h2 * a1 + q.p[4] * h * m1 +
+        q.p[5] * x1;
+    v = (q.d[0] * x0 + q.d[1] * h * m0 + q.d[2] * h2 * a0 + q.d[3] * h2 * a1 + q.d[4] * h * m1 +
+         q.d[5] * x1) /
+        h;
+    a = (q.a[0] * x0 + q.a[1] * h * m0 + q.a[2] * h2 * a0 + q.a[3] * h2 * a1 + q.a[4] * h * m1 +
+         q.a[5] * x1) /
+        h2;
+    return;
+  }
+  const Hermite b = hermite(s);
   x = b.h00 * x0 + b.h10 * h * m0 + b.h01 * x1 + b.h11 * h * m1;
   v = (b.d00 * x0 + b.d10 * h * m0 + b.d01 * x1 + b.d11 * h * m1) / h;
   a = (b.a00 * x0 + b.a10 * h * m0 + b.a01 * x1 + b.a11 * h * m1) / (h * h);

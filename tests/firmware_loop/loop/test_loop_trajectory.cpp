@@ -70,8 +70,8 @@ TEST(LoopTrajectory, ChunksWithFeedForwardTrackThePathWithinHalfAMillimetre) {
     EXPECT_LT(on.rms, off.rms) << preset;  // the damping no longer pulls against the motion
     EXPECT_FALSE(on.statistics.faulted()) << preset;
     // The reference is continuous: at a switch its velocity moves by at most what the
-    // acceleration bound allows in one tick (10 m/s^2 x 1 ms).
-    EXPECT_LE(on.reference_velocity_jump, 0.01 + 1e-9) << preset;
+    // acceleration bound allows in one tick (2 m/s^2 x 1 ms).
+    EXPECT_LE(on.reference_velocity_jump, 0.002 + 1e-9) << preset;
     EXPECT_GT(on.statistics.trajectory_points_skipped, 0u);  // latency: past points skipped
   }
 }

@@ -122,8 +122,20 @@ TEST(ReferenceTrajectory, ANewTrajectoryTakesOverWithoutAJumpInPositionOrVelocit
   EXPECT_LT((r.twist - at_switch.twist).norm(), 1e-12);
   // One tick later the velocity has moved by at most the acceleration bound times the tick.
   reference.evaluate(0.601, after);
-  EXPECT_LE((after.twist.head<3>() - r.twist.head<3>()).norm(), 10.0 * 1e-3 + 1e-9);
+  EXPECT_LE((after.twist.head<3>() - r.twist.head<3>()).norm(), 2.0 * 1e-3 * 1.01);
+  // And the acceleration: the segment from the switch starts with the old reference's.
+  EXPECT_LT((r.acceleration - at_switch.acceleration).norm(), 1e-9);
   (void)before;
+}
+
+TEST(ReferenceTrajectory, TheAccelerationIsContinuousAtTheFirstPointAfterASwitch) {
+  ReferenceTrajectory reference;
+  reference.start(pathChunk(0.0, 16, 0.1), 0.0, movingAlong(0.0), {});
+  const double first_point = 0.1;  // 0.0 is nearer than the lead
+  ReferenceState before, after;
+  reference.evaluate(first_point - 1e-7, before);
+  reference.evaluate(first_point + 1e-7, after);
+  EXPECT_LT((after.acceleration - before.acceleration).norm(), 1e-4);
 }
 
 TEST(ReferenceTrajectory, TheSegmentFromTheSwitchStaysWithinTheAccelerationBound) {
@@ -145,7 +157,7 @@ TEST(ReferenceTrajectory, TheSegmentFromTheSwitchStaysWithinTheAccelerationBound
     reference.evaluate(t, r);
     largest = std::max(largest, r.acceleration.head<3>().norm());
   }
-  EXPECT_LE(largest, 4.0 + 1e-9);
+  EXPECT_LE(largest, 4.0 * 1.01);  // the bound is checked on 33 samples of the segment
   reference.evaluate(reference.endTime() + 1.0, r);
   EXPECT_LT((r.pose.translation - far.points[2].pose.translation).norm(), 1e-12);
 }

@@ -1,7 +1,10 @@
 #pragma once
-// The reference the loop tracks through a target trajectory: a cubic Hermite spline, continuous
-// in position and velocity, from the reference in force when the trajectory arrives through
-// its points still ahead, coming to rest at the last point and held there.
+// The reference the loop tracks through a target trajectory: a Hermite spline from the reference
+// in force when the trajectory arrives through its points still ahead, coming to rest at the
+// last point and held there. Position and velocity are continuous everywhere; so is the
+// acceleration at a switch and at the first point (the first segment is quintic, matching the
+// old reference's acceleration and the next segment's), which operational space turns into
+// force through Lambda: a step there would be a torque step.
 //
 // - Latency compensation: point times resolve to loop time (stamp + t, or arrival + t); points
 //   already past, and those nearer than min_lead, are passed over.
@@ -35,7 +38,7 @@ struct ReferenceState {
 
 struct ReferenceLimits {
   double min_lead = 0.05;          // s
-  double max_acceleration = 10.0;  // m/s^2 (position), rad/s^2 (rotation, joints)
+  double max_acceleration = 2.0;  // m/s^2 (position), rad/s^2 (rotation, joints)
 };
 
 class ReferenceTrajectory {
@@ -63,10 +66,13 @@ class ReferenceTrajectory {
 
   // Position, velocity and acceleration of the spline at t, in knot coordinates.
   void evaluateKnots(double t, Knot& x, Knot& v, Knot& a) noexcept;
-  // The largest acceleration of the Hermite segment (x0, v0) -> (x1, v1) over h, by the bound's
-  // measure (position and rotation norms for poses, the largest joint for joints).
-  double segmentAcceleration(const Knot& x0, const Knot& v0, const Knot& x1, const Knot& v1,
-                             double h) const noexcept;
+  // The largest acceleration of the quintic first segment (x0, v0, a0) -> (x1, v1, a1) over h,
+  // by the bound's measure (position and rotation norms for poses, the largest joint).
+  double segmentAcceleration(const Knot& x0, const Knot& v0, const Knot& a0, const Knot& x1,
+                             const Knot& v1, const Knot& a1, double h) const noexcept;
+  // The acceleration a cubic segment (x0, m0) -> (x1, m1) over h starts with.
+  static Knot cubicStartAcceleration(const Knot& x0, const Knot& m0, const Knot& x1, const Knot& m1,
+                                     double h) noexcept;
 
   bool active_ = false;
   TrajectorySpace space_ = TrajectorySpace::kPose;
@@ -77,6 +83,7 @@ class ReferenceTrajectory {
   std::array<double, kMaxKnots> times_{};
   std::array<Knot, kMaxKnots> positions_{};
   std::array<Knot, kMaxKnots> velocities_{};
+  Knot start_acceleration_, first_knot_acceleration_;  // the quintic segment's ends
   // The trajectory's points converted once (all of them: tangents look at past neighbours).
   std::array<double, kMaxTrajectoryPoints> point_times_{};
   std::array<Knot, kMaxTrajectoryPoints> point_positions_{};

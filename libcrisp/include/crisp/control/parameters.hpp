@@ -137,7 +137,7 @@ struct TrajectoryParameters {
   // crisp.trajectory.max_acceleration (m/s^2 for the position, rad/s^2 for the rotation and
   // joints): the segment from the switch to the first point is lengthened (further points
   // taken) until its acceleration is within this bound.
-  double max_acceleration = 10.0;
+  double max_acceleration = 2.0;
 };
 
 struct ControllerParameters {
