@@ -84,6 +84,70 @@ def _target_pose(pose, position, orientation, current, name):
                 else base.orientation)
 
 
+# As the loop's (loop/target_trajectory.hpp): points per chunk, how far after its stamp a
+# point may be, how far ahead of the robot's clock a stamp may be.
+MAX_TRAJECTORY_POINTS = 64
+MAX_TRAJECTORY_HORIZON_S = 60.0
+MAX_STAMP_LEAD_S = 1.0
+# A stamp further than this from the robot's clock is on another clock (the bridge's rule for
+# single targets): a sim.time or time.monotonic() value given for robot.time.
+_USABLE_STAMP_S = 10.0
+
+
+def _trajectory_times(count, times, dt, name):
+    """The points' times (s after the stamp) from exactly one of times (count increasing
+    values) and dt (point i at i * dt, as the JSON lines' "dt"); the checks and wording of
+    the loop's trajectoryProblem, so that a chunk refused here names the same field."""
+    if (times is None) == (dt is None):
+        raise ValueError(f"{name}: give exactly one of times (one per point) and dt, "
+                         f"got {'both' if times is not None else 'neither'}")
+    if dt is not None:
+        dt = positive(dt, f"{name}: dt")
+        return dt * np.arange(count, dtype=np.float64)
+    try:
+        times = np.asarray(times, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: times must be {count} numbers, got {times!r}") from None
+    if times.shape != (count,):
+        raise ValueError(f"{name}: times must have shape ({count},), one per point, got shape "
+                         f"{times.shape}")
+    for i, t in enumerate(times):
+        if not np.isfinite(t):
+            raise ValueError(f"{name}: points[{i}].t: {t} is not a finite time")
+        if t < 0:
+            raise ValueError(f"{name}: points[{i}].t: {t:g} s is before the stamp (times count "
+                             f"from it, >= 0)")
+        if t > MAX_TRAJECTORY_HORIZON_S:
+            raise ValueError(f"{name}: points[{i}].t: {t:g} s is beyond "
+                             f"{MAX_TRAJECTORY_HORIZON_S:g} s after the stamp")
+        if i > 0 and not t > times[i - 1]:
+            raise ValueError(f"{name}: points[{i}].t: {t:g} s is not after the previous point's "
+                             f"{times[i - 1]:g} s (times must increase)")
+    return times.copy()
+
+
+def _point_rows(values, width, name, what):
+    """values as a float64 (H, width) array with 1 <= H <= MAX_TRAJECTORY_POINTS, each row
+    finite (ValueError naming points[i])."""
+    try:
+        array = np.asarray(values, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: {what} must be numbers of shape (H, {width}), got "
+                         f"{values!r}") from None
+    if array.ndim != 2 or array.shape[1] not in np.atleast_1d(width):
+        raise ValueError(f"{name}: {what} must have shape (H, {width}), got shape {array.shape}")
+    if array.shape[0] == 0:
+        raise ValueError(f"{name}: points: a trajectory needs at least one point")
+    if array.shape[0] > MAX_TRAJECTORY_POINTS:
+        raise ValueError(f"{name}: points: {array.shape[0]} points, at most "
+                         f"{MAX_TRAJECTORY_POINTS} fit a trajectory (send the rest in the next "
+                         f"one)")
+    for i, row in enumerate(array):
+        if not np.all(np.isfinite(row)):
+            raise ValueError(f"{name}: points[{i}]: {row.tolist()} is not finite (NaN or inf)")
+    return array.copy()
+
+
 class Robot:
     """A robot arm behind `crisp run --dds --namespace NS --domain N`.
 
@@ -350,6 +414,137 @@ class Robot:
             raise RuntimeError(f"DDS refused the stiffness target on {self._where()}")
 
     set_target_stiffness = set_stiffness
+
+    # --- action chunks ------------------------------------------------------------------
+
+    @property
+    def time(self):
+        """The robot's clock (s): the stamp of the newest joint state, which is the time of
+        the loop tick it was measured at, on CLOCK_REALTIME (crisp-topics(1)). Read it with an
+        observation and give it as the stamp of the chunk computed from that observation:
+        set_target_trajectory(poses, dt=0.1, stamp=robot.time) has the robot skip the points
+        that passed while the policy ran and the chunk travelled (latency compensation). For
+        a crisp.SimRobot too (its client is this class); sim.time is the loop's own seconds,
+        not a stamp."""
+        return float(self._joints()[4])
+
+    def _check_stamp(self, stamp, name):
+        if stamp is None:
+            return None
+        try:
+            stamp = float(stamp)
+        except (TypeError, ValueError):
+            raise ValueError(f"{name}: stamp must be a time in s (robot.time), got "
+                             f"{stamp!r}") from None
+        if not np.isfinite(stamp):
+            raise ValueError(f"{name}: stamp: {stamp} is not a finite time")
+        now = self.time
+        if abs(stamp - now) > _USABLE_STAMP_S:
+            raise ValueError(f"{name}: stamp: {stamp:.6f} s is not on the robot's clock (robot."
+                             f"time is {now:.6f} s): stamp with robot.time as read with the "
+                             f"observation, or None for times from the chunk's arrival")
+        if stamp > now + MAX_STAMP_LEAD_S:
+            raise ValueError(f"{name}: stamp: {stamp:.6f} s is {stamp - now:g} s ahead of the "
+                             f"robot's clock (now {now:.6f} s); at most {MAX_STAMP_LEAD_S:g} s "
+                             f"ahead is taken (stamp with the time of the observation, on the "
+                             f"robot's clock)")
+        return stamp
+
+    def _wait_for_chunk_reader(self, which, name, timeout=2.0):
+        # A chunk is sent once (not repeated): the robot's reader must have matched first.
+        index = 0 if which == "target_pose_path" else 1
+        deadline = time.monotonic() + timeout
+        while self._client.trajectory_readers()[index] == 0:
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"{name}: no robot reads {which} on {self._where()} (a crisp "
+                                   f"run --dds that takes action chunks, started with "
+                                   f"trajectory targets?)")
+            time.sleep(0.005)
+
+    def set_target_trajectory(self, poses, times=None, dt=None, stamp=None):
+        """Sends an action chunk: end-effector poses the robot follows in time, interpolated
+        with continuous position and velocity (crisp-run(1), Trajectories); with the preset's
+        crisp.feedforward.enabled the law also takes the interpolated velocity.
+
+        poses: H rows (1 <= H <= 64) of (x, y, z, qx, qy, qz, qw), an (H, 7) array-like or a
+        list of crisp.Pose; or (H, 8) with the gripper's value last (normalized, 0 closed to
+        1 open, as robot.gripper's) when the robot has a gripper. times: H increasing times
+        (s after the stamp) or dt: point i at i * dt; exactly one of them. stamp: robot.time
+        as read with the observation the chunk was computed from (points already past when
+        it arrives are skipped), or None: the times count from the chunk's arrival.
+
+        A new chunk replaces the rest of the previous one without a jump; after the last
+        point the robot holds it (and the watchdog applies as to a held target). Sent once
+        on target_pose_path (nav_msgs/Path), not repeated; it replaces the repeated pose of
+        set_target. The (H, 8) gripper column cannot ride on nav_msgs/Path: the first row's
+        value (the one due now) goes to robot.gripper.set_target as one command; later values
+        take effect when the next chunk's first row carries them. ValueError naming the field
+        (points[i].t, points[i].pose, stamp, ...) for a bad chunk, before anything is sent."""
+        self._check_open()
+        name = "set_target_trajectory"
+        if isinstance(poses, (list, tuple)) and poses and all(isinstance(p, Pose) for p in poses):
+            poses = [p.as_array() for p in poses]
+        rows = _point_rows(poses, (7, 8), name, "poses")
+        count = rows.shape[0]
+        times = _trajectory_times(count, times, dt, name)
+        quaternions = rows[:, 3:7]
+        norms = np.linalg.norm(quaternions, axis=1)
+        for i, norm in enumerate(norms):
+            if norm < 1e-6:
+                raise ValueError(f"{name}: points[{i}].pose: the orientation is not a rotation "
+                                 f"(quaternion {quaternions[i].tolist()} of zero length)")
+        quaternions = quaternions / norms[:, None]
+        gripper = None
+        if rows.shape[1] == 8:
+            gripper = self.gripper
+            if gripper is None:
+                raise ValueError(f"{name}: poses of shape (H, 8) carry a gripper value, but the "
+                                 f"robot on {self._where()} has no gripper: give (H, 7)")
+            for i, value in enumerate(rows[:, 7]):
+                if not 0.0 <= value <= 1.0:
+                    raise ValueError(f"{name}: points[{i}].gripper: value {value:g} is outside "
+                                     f"[0, 1] (0 closed, 1 open)")
+        stamp = self._check_stamp(stamp, name)
+        self._wait_for_chunk_reader("target_pose_path", name)
+        if not self._client.set_pose_path(rows[:, :3], quaternions, times, stamp, ""):
+            raise RuntimeError(f"DDS refused the pose chunk on {self._where()}")
+        self._target_pose = Pose(rows[-1, :3], quaternions[-1])
+        if gripper is not None:
+            gripper.set_target(float(rows[0, 7]))
+
+    def set_joint_trajectory(self, q, times=None, dt=None, stamp=None, qd=None):
+        """Sends a joint chunk (target_joint_trajectory, trajectory_msgs/JointTrajectory): q
+        an (H, n) array-like of joint positions (rad, the robot's joint order, 1 <= H <= 64),
+        qd optional (H, n) velocities (rad/s; without them the reference takes the slope
+        through the neighbouring points); times, dt and stamp as set_target_trajectory. It
+        replaces the repeated target of set_target_joint. ValueError naming the field
+        (points[i].q, points[i].t, ...) for a bad chunk, before anything is sent."""
+        self._check_open()
+        name = "set_joint_trajectory"
+        n = self.nq
+        positions = _point_rows(q, n, name, "q")
+        count = positions.shape[0]
+        times = _trajectory_times(count, times, dt, name)
+        velocities = []
+        if qd is not None:
+            velocities = _point_rows(qd, n, name, "qd")
+            if velocities.shape[0] != count:
+                raise ValueError(f"{name}: qd has {velocities.shape[0]} rows, q {count}: one "
+                                 f"velocity per point")
+        if self.joint_limits is not None:
+            lower, upper = self.joint_limits
+            names = self.joint_names
+            for i, row in enumerate(positions):
+                outside = np.flatnonzero((row < lower) | (row > upper))
+                if outside.size:
+                    j = int(outside[0])
+                    raise ValueError(f"{name}: points[{i}].q: joint {names[j]} = {row[j]:.6g} is "
+                                     f"outside its limits [{lower[j]:.6g}, {upper[j]:.6g}]")
+        stamp = self._check_stamp(stamp, name)
+        self._wait_for_chunk_reader("target_joint_trajectory", name)
+        if not self._client.set_joint_trajectory(positions, velocities, times, stamp, []):
+            raise RuntimeError(f"DDS refused the joint chunk on {self._where()}")
+        self._target_joint = positions[-1].copy()
 
     # --- parameters ---------------------------------------------------------------------
 

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <map>
 #include <mutex>
@@ -40,6 +41,16 @@ Array toArray(const std::vector<double>& values) {
 
 double stampSeconds(const dds::Stamp& stamp) {
   return static_cast<double>(dds::stampNanoseconds(stamp)) * 1e-9;
+}
+
+dds::Stamp stampFromSeconds(double seconds) {
+  return dds::stampFromNanoseconds(static_cast<std::int64_t>(std::llround(seconds * 1e9)));
+}
+
+// A chunk's header stamp: a state's stamp sent back (CLOCK_REALTIME seconds), or none (zero:
+// the points count from the chunk's arrival at the robot).
+dds::Stamp headerStamp(const std::optional<double>& stamp_s) {
+  return stamp_s ? stampFromSeconds(*stamp_s) : dds::Stamp{};
 }
 
 // The DDS client and its repeater. Every target set is published at once and then again at
@@ -91,6 +102,16 @@ class Client {
     remember(gripper_, data);
     return client_.setGripper({data});
   }
+  // A chunk replaces the repeated single target of its space: repeating that one would stop
+  // the chunk in the loop (a single target takes over from a trajectory).
+  bool setPosePath(const dds::PathValue& path) {
+    forget(pose_);
+    return client_.setPosePath(path);
+  }
+  bool setJointTrajectory(const dds::JointTrajectoryValue& trajectory) {
+    forget(joints_);
+    return client_.setJointTrajectory(trajectory);
+  }
   void clearTargets() {
     std::lock_guard<std::mutex> lock(mutex_);
     pose_.reset();
@@ -109,6 +130,12 @@ class Client {
   double repeatRate() const { return repeat_rate_hz_; }
 
  private:
+  template <class Slot>
+  void forget(Slot& slot) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    slot.reset();
+  }
+
   template <class Slot, class Value>
   void remember(Slot& slot, const Value& value) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -273,6 +300,64 @@ PYBIND11_MODULE(_crisp, m) {
           py::arg("force"), py::arg("torque"), py::arg("frame_id"), Release())
       .def("set_stiffness", &Client::setStiffness, py::arg("stiffness"), Release())
       .def("set_gripper", &Client::setGripper, py::arg("data"), Release())
+      .def(
+          "set_pose_path",
+          // Each pose stamped at the header's stamp plus its time: nav_msgs/Path's way of
+          // timing a chunk (trajectory_wire.hpp).
+          [](Client& c, const std::vector<std::array<double, 3>>& positions,
+             const std::vector<std::array<double, 4>>& quaternions,
+             const std::vector<double>& times_s, std::optional<double> stamp_s,
+             const std::string& frame_id) {
+            if (positions.size() != quaternions.size() || positions.size() != times_s.size())
+              throw std::invalid_argument(
+                  "set_pose_path: positions, quaternions and times differ "
+                  "in length");
+            dds::PathValue path;
+            path.stamp = headerStamp(stamp_s);
+            path.frame_id = frame_id;
+            const std::int64_t header_ns = dds::stampNanoseconds(path.stamp);
+            for (std::size_t i = 0; i < positions.size(); ++i) {
+              dds::PoseValue pose;
+              pose.stamp = dds::stampFromNanoseconds(
+                  header_ns + static_cast<std::int64_t>(std::llround(times_s[i] * 1e9)));
+              pose.frame_id = frame_id;
+              pose.position = positions[i];
+              pose.quaternion = quaternions[i];
+              path.poses.push_back(pose);
+            }
+            return c.setPosePath(path);
+          },
+          py::arg("positions"), py::arg("quaternions"), py::arg("times_s"), py::arg("stamp_s"),
+          py::arg("frame_id"), Release())
+      .def(
+          "set_joint_trajectory",
+          [](Client& c, const std::vector<std::vector<double>>& positions,
+             const std::vector<std::vector<double>>& velocities, const std::vector<double>& times_s,
+             std::optional<double> stamp_s, const std::vector<std::string>& names) {
+            if (positions.size() != times_s.size() ||
+                (!velocities.empty() && velocities.size() != positions.size()))
+              throw std::invalid_argument(
+                  "set_joint_trajectory: positions, velocities and times "
+                  "differ in length");
+            dds::JointTrajectoryValue trajectory;
+            trajectory.stamp = headerStamp(stamp_s);
+            trajectory.joint_names = names;
+            for (std::size_t i = 0; i < positions.size(); ++i) {
+              dds::JointTrajectoryPointValue point;
+              point.positions = positions[i];
+              if (!velocities.empty()) point.velocities = velocities[i];
+              point.time_from_start_s = times_s[i];
+              trajectory.points.push_back(point);
+            }
+            return c.setJointTrajectory(trajectory);
+          },
+          py::arg("positions"), py::arg("velocities"), py::arg("times_s"), py::arg("stamp_s"),
+          py::arg("names"), Release())
+      .def("trajectory_readers",
+           [](Client& c) {
+             return py::make_tuple(c.client().posePathReaders(),
+                                   c.client().jointTrajectoryReaders());
+           })
       .def("clear_targets", &Client::clearTargets, Release())
       .def("clear_gripper", &Client::clearGripper, Release())
       .def(

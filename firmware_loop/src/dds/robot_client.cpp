@@ -20,6 +20,8 @@ struct RobotClient::Impl {
         target_wrench(participant, participant.topic(options.topics.wrench)),
         target_stiffness(participant, participant.topic(options.topics.stiffness)),
         target_gripper(participant, participant.topic(options.topics.gripper)),
+        target_joint_trajectory(participant, participant.topic(options.topics.joint_trajectory)),
+        target_pose_path(participant, participant.topic(options.topics.pose_path)),
         current_pose(participant, participant.topic("current_pose"), stateQos(options)),
         current_twist(participant, participant.topic("current_twist"), stateQos(options)),
         external_wrench(participant, participant.topic("external_wrench"), stateQos(options)),
@@ -44,6 +46,8 @@ struct RobotClient::Impl {
   Writer<WrenchStampedMsg> target_wrench;
   Writer<Float64MultiArrayMsg> target_stiffness;
   Writer<Float64MultiArrayMsg> target_gripper;
+  Writer<JointTrajectoryMsg> target_joint_trajectory;
+  Writer<PathMsg> target_pose_path;
   Reader<PoseStampedMsg> current_pose;
   Reader<TwistStampedMsg> current_twist;
   Reader<WrenchStampedMsg> external_wrench;
@@ -123,6 +127,16 @@ bool RobotClient::sendStiffnessArray(const ArrayValue& values) {
 bool RobotClient::setGripper(const ArrayValue& data) {
   std::lock_guard<std::mutex> lock(mutex_);
   return write(impl_->target_gripper, data);
+}
+
+bool RobotClient::setJointTrajectory(const JointTrajectoryValue& trajectory) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return write(impl_->target_joint_trajectory, trajectory);
+}
+
+bool RobotClient::setPosePath(const PathValue& path) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return write(impl_->target_pose_path, path);
 }
 
 void RobotClient::pollLocked() {
@@ -288,6 +302,16 @@ std::optional<ParameterResult> RobotClient::setParameters(
 int RobotClient::targetPoseReaders() {
   std::lock_guard<std::mutex> lock(mutex_);
   return impl_->target_pose.matchedReaders();
+}
+
+int RobotClient::jointTrajectoryReaders() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return impl_->target_joint_trajectory.matchedReaders();
+}
+
+int RobotClient::posePathReaders() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return impl_->target_pose_path.matchedReaders();
 }
 
 int RobotClient::jointStatesWriters() {

@@ -71,6 +71,11 @@ class RobotClient {
   // finger position (m, half the opening), optionally the finger speed (m/s) and the force
   // limit (N), unchecked here (the robot refuses what is beyond its gripper, counted).
   bool setGripper(const ArrayValue& data);
+  // Action chunks (crisp-topics(1)): target_joint_trajectory and target_pose_path, sent as
+  // given (a zero header stamp means relative to arrival, so it is not replaced by now). The
+  // robot checks them as the loop does and refuses a bad one (counted, named in its report).
+  bool setJointTrajectory(const JointTrajectoryValue& trajectory);
+  bool setPosePath(const PathValue& path);
 
   // Parameter requests (crisp-run(1), DDS): a parameter file applied on top of the running
   // parameters (the path as the robot's process sees it; controller and joint_prefix as
@@ -102,6 +107,10 @@ class RobotClient {
   // Matched robots (bridge readers) of target_pose; publishers the robot sees of it are its
   // own business (the one-publisher rule).
   int targetPoseReaders();
+  // Matched robot readers of the chunk topics (0: the robot does not take chunks, or has not
+  // matched yet: a chunk sent then is lost, it is not repeated).
+  int jointTrajectoryReaders();
+  int posePathReaders();
   // Matched robot writers of joint_states (0 once the robot has gone).
   int jointStatesWriters();
   // Matched robot writers of gripper/joint_states: a robot with a gripper. Its bridge makes
