@@ -168,6 +168,8 @@ class _RobotEnv(_EnvBase):
         return spaces.Dict(observations)
 
     def _observation(self):
+        # The robot's clock at this observation: the stamp of the chunk computed from it.
+        self.observation_time = getattr(self.robot, "time", None)
         pose = self.robot.end_effector_pose
         observation = {
             "joint_positions": np.asarray(self.robot.joint_values, dtype=np.float64).copy(),
@@ -217,12 +219,18 @@ class _RobotEnv(_EnvBase):
     def step(self, action):
         if not self._started:
             raise RuntimeError("step() before reset(): call reset() first")
-        action = vector(action, self.action_space.shape[0], "action")
-        in_space = self.action_space.contains(action)
-        action = np.clip(action, self.action_space.low, self.action_space.high)
-        clipped = self._apply(action[:self.arm_action_size])
-        if self.gripper is not None:
-            self._send_gripper(self._gripper_value(float(action[-1])))
+        if len(self.action_space.shape) == 2:  # a chunk (CartesianEnv's action_mode "chunk")
+            action = self._chunk_action(action)
+            in_space = self.action_space.contains(action)
+            action = np.clip(action, self.action_space.low, self.action_space.high)
+            clipped = self._apply_chunk(action)
+        else:
+            action = vector(action, self.action_space.shape[0], "action")
+            in_space = self.action_space.contains(action)
+            action = np.clip(action, self.action_space.low, self.action_space.high)
+            clipped = self._apply(action[:self.arm_action_size])
+            if self.gripper is not None:
+                self._send_gripper(self._gripper_value(float(action[-1])))
         self._steps += 1
         self._wait_for_next_step()
         observation = self._observation()
@@ -245,13 +253,30 @@ class CartesianEnv(_RobotEnv):
     workspace box (default: the home position +- workspace_half_extent). With a gripper, a 7th
     value last: the gripper's, as gripper_mode says (module docstring), so the action space is
     a Box of shape (7,).
+
+    action_mode "chunk": an action chunk, as diffusion policies and VLAs give, of chunk_size
+    rows (default 16) of absolute poses (x, y, z, qx, qy, qz, qw), a Box of shape (H, 7); with
+    a gripper (H, 8), its value last in each row (normalized, 0 closed to 1 open; gripper_mode
+    does not apply). Row i is the target i + 1 control periods (1 / control_frequency) after
+    the observation the chunk was computed from; step() sends it with
+    robot.set_target_trajectory, stamped with that observation's time on the robot's clock
+    (env.observation_time, robot.time when the last observation was taken), so the robot
+    skips what passed while the policy ran and interpolates the rest; the next step's chunk
+    replaces what is left of it. Positions are clipped to the workspace, quaternions
+    normalized; the chunk's gripper value due first is the one sent (robot.py,
+    set_target_trajectory). The target observation is the chunk's last pose.
     """
 
     def __init__(self, robot, *, action_mode="relative", workspace=None,
                  workspace_half_extent=(0.2, 0.2, 0.2), max_position_step=0.02,
-                 max_rotation_step=0.1, **options):
-        if action_mode not in ("relative", "absolute"):
-            raise ValueError(f"action_mode must be 'relative' or 'absolute', got {action_mode!r}")
+                 max_rotation_step=0.1, chunk_size=16, **options):
+        if action_mode not in ("relative", "absolute", "chunk"):
+            raise ValueError(f"action_mode must be 'relative', 'absolute' or 'chunk', got "
+                             f"{action_mode!r}")
+        if not 1 <= int(chunk_size) <= 64 or int(chunk_size) != chunk_size:
+            raise ValueError(f"chunk_size must be an integer within [1, 64] (the robot's "
+                             f"trajectory capacity), got {chunk_size!r}")
+        self.chunk_size = int(chunk_size)
         super().__init__(robot, **options)
         self.action_mode = action_mode
         home = robot.home_pose if robot.home_pose is not None else robot.end_effector_pose
@@ -264,6 +289,10 @@ class CartesianEnv(_RobotEnv):
         if np.any(low > high):
             raise ValueError(f"workspace: low {low} must be <= high {high}")
         self.workspace = spaces.Box(low, high, dtype=np.float64)
+        if action_mode == "chunk":
+            self._finish_chunk_spaces(low, high)
+            self._target = home.copy()
+            return
         if action_mode == "relative":
             step = np.array([max_position_step] * 3 + [max_rotation_step] * 3, dtype=np.float64)
             arm_space = spaces.Box(-step, step, dtype=np.float64)
@@ -279,6 +308,52 @@ class CartesianEnv(_RobotEnv):
 
     def _target_observation(self):
         return self._target.as_array()
+
+    def _finish_chunk_spaces(self, low, high):
+        row_low = np.concatenate([low, [-1.0] * 4])
+        row_high = np.concatenate([high, [1.0] * 4])
+        layout = ["x", "y", "z", "qx", "qy", "qz", "qw"]
+        if self.gripper is not None:
+            row_low, row_high = np.append(row_low, 0.0), np.append(row_high, 1.0)
+            layout.append("gripper (absolute)")
+        self.arm_action_size = 7
+        self.action_space = spaces.Box(np.tile(row_low, (self.chunk_size, 1)),
+                                       np.tile(row_high, (self.chunk_size, 1)), dtype=np.float64)
+        self.observation_space = self._observation_space(
+            spaces.Box(row_low[:7], row_high[:7], dtype=np.float64))
+        self.metadata = dict(getattr(type(self), "metadata", None) or {},
+                             gripper_mode=self.gripper_mode, action_layout=layout,
+                             chunk_size=self.chunk_size,
+                             chunk_dt=1.0 / self.control_frequency)
+
+    def _chunk_action(self, action):
+        shape = self.action_space.shape
+        try:
+            chunk = np.asarray(action, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"action: a chunk of shape {shape} numbers, got {action!r}") from None
+        if chunk.shape != shape:
+            raise ValueError(f"action: a chunk must have shape {shape} ({shape[0]} rows of "
+                             f"{', '.join(self.metadata['action_layout'])}), got shape "
+                             f"{chunk.shape}")
+        if not np.all(np.isfinite(chunk)):
+            raise ValueError("action: the chunk must be finite (NaN or inf in it)")
+        return chunk.copy()
+
+    def _apply_chunk(self, chunk):
+        """Sends the (clipped) chunk stamped with the last observation's time; True if a
+        position was clipped to the workspace."""
+        positions = np.clip(chunk[:, :3], self.workspace.low, self.workspace.high)
+        clipped = bool(np.any(positions != chunk[:, :3]))
+        rows = chunk.copy()
+        rows[:, :3] = positions
+        dt = 1.0 / self.control_frequency
+        times = dt * np.arange(1, rows.shape[0] + 1)
+        self.robot.set_target_trajectory(rows, times=times, stamp=self.observation_time)
+        self._target = Pose(rows[-1, :3], rows[-1, 3:7])
+        if self.gripper is not None:
+            self._gripper_target = float(rows[0, 7])
+        return clipped
 
     def _send(self, position, orientation):
         clipped_position = np.clip(position, self.workspace.low, self.workspace.high)
