@@ -56,7 +56,7 @@ class Chunks(unittest.TestCase):
         print("sim summary:", {k: summary[k] for k in ("ticks", "time_s", "faults", "overruns")})
         assert summary["faults"] == [], summary["faults"]
 
-    def test_a_chunked_figure_eight_tracks_within_a_millimetre(self):
+    def test_a_chunked_figure_eight_tracks_with_feed_forward(self):
         robot = self.robot
         start = robot.end_effector_pose
         origin = robot.time
