@@ -300,6 +300,13 @@ struct RobotBridge::Impl {
   dds_entity_t wake = 0;
 
   TickClock tick_clock;
+  // The robot's clock on the wire: CLOCK_REALTIME of tick 0's deadline, fixed at the first
+  // tick seen, so that a stamp is the tick's loop time plus a constant whichever tick it came
+  // from. (tick_clock re-anchors when the loop skips deadlines; a stamp made before that and
+  // read back after would be off by the skipped ticks.)
+  bool stamp_epoch_set = false;
+  std::int64_t stamp_epoch_ns = 0;
+  std::int64_t period_ns = 0;
   loop::TickRecord record;
   std::uint64_t records_seen = 0;  // latestState()'s count at the last look
   std::uint64_t observed_tick = 0;
@@ -437,12 +444,12 @@ void RobotBridge::Impl::offerTrajectory(int slot, int publishers, const Stamp& h
   std::string problem;
   InvalidReason reason = InvalidReason::kBadTrajectory;
   const bool unstamped = header.sec == 0 && header.nanosec == 0;
-  if (tick_clock.calibrated()) {
-    const double now = tick_clock.loopTime(monotonicNs());
+  if (tick_clock.calibrated() && stamp_epoch_set) {
+    const double now = record.t;  // the newest tick seen: the robot's clock now
     const std::optional<double> stamp =
         unstamped ? std::nullopt
                   : std::optional<double>(
-                        tick_clock.loopTime(stampNanoseconds(header) - realtimeOffsetNs()));
+                        1e-9 * static_cast<double>(stampNanoseconds(header) - stamp_epoch_ns));
     reason = read(stamp, now, problem);
   } else if (unstamped) {
     reason = read(std::nullopt, -1.0, problem);
@@ -628,6 +635,11 @@ void RobotBridge::Impl::observeState() {
   if (count == 0 || count == records_seen) return;
   records_seen = count;
   tick_clock.observe(record.tick, record.wakeup_latency_us, record.compute_us, now);
+  if (!stamp_epoch_set) {
+    period_ns = static_cast<std::int64_t>(loop.period() * 1e9);
+    stamp_epoch_ns = tick_clock.wakeTime(0, 0.0) + realtimeOffsetNs();
+    stamp_epoch_set = true;
+  }
   if (probe.pending && record.tick >= probe.first_possible_tick) {
     if (!sameTarget(record, probe.pose)) {
       probe.last_mismatch_tick = record.tick;
@@ -662,8 +674,8 @@ void RobotBridge::Impl::countPublication(int state_index, bool ok, bool matched)
 }
 
 Stamp RobotBridge::Impl::tickStamp(const loop::TickRecord& r) const noexcept {
-  if (!tick_clock.calibrated()) return stampNow();
-  return stampFromNanoseconds(tick_clock.wakeTime(r.tick, 0.0) + realtimeOffsetNs());
+  if (!stamp_epoch_set) return stampNow();
+  return stampFromNanoseconds(stamp_epoch_ns + static_cast<std::int64_t>(r.tick) * period_ns);
 }
 
 void RobotBridge::Impl::publishPoseGroup(const loop::TickRecord& r) {

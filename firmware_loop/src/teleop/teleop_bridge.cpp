@@ -188,6 +188,7 @@ void TeleopBridge::stopped() noexcept {
 }
 
 void TeleopBridge::stream(double t) noexcept {
+  if (config_.mode == TeleopMode::kPose) filterLeaderTwist();
   const bool every_tick = config_.stream_rate_hz <= 0.0;
   if (!every_tick && t + 1e-9 < next_stream_t_) return;
   if (!every_tick) {
@@ -215,15 +216,25 @@ void TeleopBridge::stream(double t) noexcept {
   stream_tick_ = true;
 }
 
+void TeleopBridge::filterLeaderTwist() noexcept {
+  // The leader's end-effector twist J qd, every tick, through a first-order low-pass of
+  // kTwistTimeConstantS: a simulated arm's joint velocities ring at a few hundred hertz, and
+  // the follower's reference carries this velocity forward for a tenth of a second.
+  constexpr double kTwistTimeConstantS = 0.02;
+  const Matrix6X& jacobian =
+      frameJacobian(leader_model_, leader_data_, leader_q_, leader_model_.end_effector,
+                    ReferenceFrame::kLocalWorldAligned);
+  const Vector6 twist = jacobian * leader_qd_;
+  const double a = config_.period_s / (kTwistTimeConstantS + config_.period_s);
+  leader_twist_ = tick_ == 0 ? twist : Vector6((1.0 - a) * leader_twist_ + a * twist);
+}
+
 const loop::TargetTrajectory& TeleopBridge::leaderMotion(bool every_tick) noexcept {
   // The leader's pose now and where its velocity takes it over the next stream intervals, on
   // the follower's clock (its newest tick is this tick, give or take one): the follower's
   // reference passes over the points its lead time has left behind and runs through the rest
   // at the leader's velocity, with no step between two messages.
-  const Matrix6X& jacobian =
-      frameJacobian(leader_model_, leader_data_, leader_q_, leader_model_.end_effector,
-                    ReferenceFrame::kLocalWorldAligned);
-  Vector6 twist = jacobian * leader_qd_;
+  Vector6 twist = leader_twist_;
   twist.head<3>() *= mapping_.config().scale;
   const double interval = every_tick ? config_.period_s : 1.0 / config_.stream_rate_hz;
   loop::TargetTrajectory& motion = *leader_motion_;

@@ -102,6 +102,7 @@ class TeleopBridge final : public TickHook {
   void followerWrench() noexcept;
   void stream(double t) noexcept;
   const loop::TargetTrajectory& leaderMotion(bool every_tick) noexcept;
+  void filterLeaderTwist() noexcept;
   void matchLatency() noexcept;
   // The operator's trigger to the leader's gripper, the leader's gripper to the follower's.
   void streamGripper(double t, bool stream_tick) noexcept;
@@ -129,6 +130,7 @@ class TeleopBridge final : public TickHook {
   Transform leader_pose_;
   Transform streamed_target_;
   std::unique_ptr<loop::TargetTrajectory> leader_motion_;  // pose mode's stream, reused
+  Vector6 leader_twist_ = Vector6::Zero();                 // low-passed J qd (base axes)
   loop::JointTarget joint_target_;
   FeedbackInput feedback_input_;
   Vector6 hand_wrench_ = Vector6::Zero();
