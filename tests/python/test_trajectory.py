@@ -17,10 +17,11 @@ CHUNK_DT = 0.05  # s between a chunk's points
 CHUNK_INTERVAL = 0.1  # s of robot time between chunks (a 10 Hz policy)
 DURATION = 5.0  # s of figure-eight
 SETTLE = 1.0  # s: the start (the arm at rest, the curve already moving) is not judged
-# m, RMS. Measured 1.36-1.43 mm here (2.9 mm with feed-forward off); the C++ DDS test of the
-# same path reaches 0.45 mm on crisp's own plant. The MuJoCo plant leads the stamped curve by
-# some 30 ms, which is not understood yet: the bound is the measured figure with a margin.
-TRACKING_TOLERANCE = 0.002
+# m, RMS; the goal of issue 21 is 0.5 mm (measured 0.47 mm here, in real time beside other
+# work): the bound leaves room for a loaded machine. The plant carries the robot's friction, as
+# the preset's compensation expects: without it the compensation drives the arm ahead of its
+# reference (1.4 mm, the arm some 30 ms early).
+TRACKING_TOLERANCE = 0.001
 
 
 def figure_eight(start, t):
@@ -45,7 +46,7 @@ class Chunks(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.sim, cls.robot = crisp.start_sim("fr3", timeout=30.0, pose_rate=1000.0,
-                                          plant_friction=False)
+                                          plant_friction=True)
         cls.robot.set_parameters({"crisp.feedforward.enabled": True})
 
     @classmethod
