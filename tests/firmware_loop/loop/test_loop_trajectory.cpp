@@ -165,6 +165,37 @@ TEST(LoopTrajectory, AnInterpolatedScriptFollowsItsSamplesInsteadOfHoldingThem) 
   EXPECT_LT(interpolated_rms, 0.25 * held_rms);
 }
 
+// crisp.feedforward.held_target_velocity: single pose targets streaming at 50 Hz along y at
+// 2 cm/s give the reference twist (0.02, 0, 0 ...) in y while they come, none three intervals
+// after the last; without the key, none at all.
+TEST(LoopTrajectory, AHeldTargetStreamGetsItsVelocityOnlyWhenThePresetAsks) {
+  for (const bool estimate : {true, false}) {
+    test::SimLoop sim("cartesian_impedance");
+    control::ControllerParameters p = sim.preset.parameters;
+    p.feedforward.held_target_velocity = estimate;
+    p.feedforward.enabled = true;
+    sim.controller.setParameters(p);
+    sim.config.max_ticks = 1500;
+    ControlLoop loop(sim.model, *sim.backend, *sim.law, sim.config);
+    TargetPublisher writer = loop.claimTargets("test", TargetKind::kPose);
+    const Transform start = sim.homePose();
+    sim.backend->on_read = [&](long tick, BackendState&) {
+      if (tick >= 100 && tick <= 1000 && tick % 20 == 0) {
+        Transform pose = start;
+        pose.translation.y() += 0.02 * static_cast<double>(tick - 100) * 1e-3;
+        writer.publishPose(pose);
+      }
+    };
+    const std::vector<TickRecord> records = sim.run(loop);
+    ASSERT_EQ(records.size(), 1500u);
+    for (const std::size_t k : {500u, 777u, 990u}) {
+      EXPECT_NEAR(records[k].reference_twist[1], estimate ? 0.02 : 0.0, 1e-9) << k;
+      EXPECT_NEAR(records[k].reference_twist[0], 0.0, 1e-12) << k;
+    }
+    EXPECT_EQ(records[1100].reference_twist[1], 0.0);  // 100 ms after the last: at rest
+  }
+}
+
 // A trajectory's writer stops: the reference holds its last point, then the watchdog holds
 // the measured pose (as for a silent pose target), and a stale chunk (older stamp) is dropped.
 TEST(LoopTrajectory, PastTheLastPointTheWatchdogHoldsAndStaleChunksAreDropped) {
