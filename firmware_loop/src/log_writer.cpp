@@ -104,6 +104,9 @@ LogWriter::LogWriter(const std::string& path, int dof, SpscRing<TickRecord>& rin
   const std::vector<std::string> columns = logColumnNames(dof);
   for (std::size_t i = 0; i < columns.size(); ++i) buffer_ += (i ? "," : "") + columns[i];
   buffer_ += "\n";
+  // The header now, on the caller's thread: a log that takes nothing (/dev/full, a full disk)
+  // faults the loop before its first tick, however short a --fast run is.
+  flush();
   buffer_.reserve(1 << 20);
 }
 

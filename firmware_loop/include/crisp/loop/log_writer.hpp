@@ -22,7 +22,8 @@ void appendLogRow(const TickRecord& record, int dof, std::string& out);
 class LogWriter {
  public:
   // Creates the file and writes the header; throws std::runtime_error naming the file.
-  // on_failure, if given, is called once on the writer's thread at the first refused write,
+  // on_failure, if given, is called once at the first refused write (here, if the header is
+  // refused; later, on the writer's thread),
   // so that a loop running as fast as it can faults at once (a supervisor that looks every
   // few tens of milliseconds may look after the run ended).
   LogWriter(const std::string& path, int dof, SpscRing<TickRecord>& ring,
