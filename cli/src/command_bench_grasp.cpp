@@ -18,6 +18,7 @@
 #include "crisp/session/run_session.hpp"
 #include "median.hpp"
 #include "robot_options.hpp"
+#include "video_options.hpp"
 
 namespace crisp::cli {
 namespace {
@@ -32,6 +33,7 @@ struct BenchGraspOptions {
   double target_rate = 100.0;
   bool json = false;
   bool no_progress = false;
+  VideoOptions video;  // every trial, one after another, in one file
 };
 
 struct Trial {
@@ -40,9 +42,11 @@ struct Trial {
   double cube_x = 0.0, cube_y = 0.0, cube_yaw = 0.0;  // where the cube started
   double sim_s = 0.0, wall_s = 0.0;
   std::string fault;
+  nlohmann::json video;  // this trial's part of --video
 };
 
-Trial runTrial(const BenchGraspOptions& o, unsigned seed) {
+Trial runTrial(const BenchGraspOptions& o, unsigned seed,
+               const std::optional<session::VideoChoice>& video) {
   session::RigSpec spec;
   spec.robot = o.robot.resolve();
   spec.rate_hz = o.rate;
@@ -61,6 +65,7 @@ Trial runTrial(const BenchGraspOptions& o, unsigned seed) {
   config.stop_after_fault_s = 0.0;
   config.targets.demo = session::kPickAndPlaceDemo;
   config.targets.demo_rate_hz = o.target_rate;
+  config.video = video;
   const auto begin = std::chrono::steady_clock::now();
   session::RunSession run(rig, config);
   run.start();
@@ -70,6 +75,7 @@ Trial runTrial(const BenchGraspOptions& o, unsigned seed) {
   if (!report.faults.empty())
     trial.fault = report.faults[0].reason + ": " + report.faults[0].detail;
   if (report.pick_and_place) trial.report = *report.pick_and_place;
+  trial.video = report.video;
   if (!trial.fault.empty()) trial.report.success = false;
   return trial;
 }
@@ -82,12 +88,41 @@ int benchGrasp(BenchGraspOptions o) {
   if (!(o.target_rate > 0.0 && o.target_rate <= o.rate))
     throw UsageError("--target-rate must be within (0, --rate] Hz");
   const bool progress = !o.json && !o.no_progress && isatty(STDERR_FILENO);
+  // One file for every trial (each continues after the last frame of the one before).
+  std::optional<session::VideoChoice> video = videoChoice(o.video);
+  session::CameraDescription video_camera;
+  if (video) {
+    video_camera = session::videoCamera(*video, o.robot.resolve().cameras, o.robot.resolve().name);
+    video->file = std::make_shared<session::VideoFile>(video->path, video_camera.width,
+                                                       video_camera.height, video_camera.fps);
+  }
   std::vector<Trial> trials;
   for (int i = 0; i < o.trials; ++i) {
     if (progress) fmt::print(stderr, "\rcrisp bench grasp: trial {}/{}", i + 1, o.trials);
-    trials.push_back(runTrial(o, o.seed + static_cast<unsigned>(i)));
+    trials.push_back(runTrial(o, o.seed + static_cast<unsigned>(i), video));
   }
   if (progress) fmt::print(stderr, "\n");
+  json video_summary = nullptr;
+  bool video_failed = false;
+  if (video) {
+    std::uint64_t dropped = 0, render_failures = 0;
+    for (const Trial& t : trials) {
+      dropped += t.video.value("dropped", std::uint64_t{0});
+      render_failures += t.video.value("render_failures", std::uint64_t{0});
+    }
+    video->file->finish();
+    const std::string& error = video->file->error();
+    video_failed = !error.empty() || render_failures > 0;
+    video_summary = {{"path", video->path},
+                     {"camera", video_camera.name},
+                     {"width", video_camera.width},
+                     {"height", video_camera.height},
+                     {"fps", video_camera.fps},
+                     {"frames", video->file->frames()},
+                     {"dropped", dropped},
+                     {"render_failures", render_failures},
+                     {"error", error.empty() ? json(nullptr) : json(error)}};
+  }
 
   int successes = 0;
   double slip_max = 0.0;
@@ -116,18 +151,19 @@ int benchGrasp(BenchGraspOptions o) {
                     {"wall_s", t.wall_s},
                     {"fault", t.fault.empty() ? json(nullptr) : json(t.fault)}});
   }
-  const json result = {{"robot", o.robot.resolve().name},
-                       {"trials", o.trials},
-                       {"successes", successes},
-                       {"success_rate", static_cast<double>(successes) / o.trials},
-                       {"slip_mm_max", slip_max},
-                       {"grasp_force_n", median(forces)},
-                       {"trial_s", median(trial_s)},
-                       {"wall_s", median(wall_s)},
-                       {"seed", o.seed},
-                       {"lifted_above_m", session::kLiftedAbove},
-                       {"placed_within_m", session::kPlacedWithin},
-                       {"per_trial", rows}};
+  json result = {{"robot", o.robot.resolve().name},
+                 {"trials", o.trials},
+                 {"successes", successes},
+                 {"success_rate", static_cast<double>(successes) / o.trials},
+                 {"slip_mm_max", slip_max},
+                 {"grasp_force_n", median(forces)},
+                 {"trial_s", median(trial_s)},
+                 {"wall_s", median(wall_s)},
+                 {"seed", o.seed},
+                 {"lifted_above_m", session::kLiftedAbove},
+                 {"placed_within_m", session::kPlacedWithin},
+                 {"per_trial", rows}};
+  if (video) result["video"] = video_summary;
   if (o.json) {
     printJson(result);
   } else {
@@ -150,8 +186,9 @@ int benchGrasp(BenchGraspOptions o) {
         "trial {:.2f} s simulated (median), {:.2f} s wall\n",
         successes, o.trials, 100.0 * successes / o.trials, slip_max, median(forces),
         median(trial_s), median(wall_s));
+    if (video) printVideoSummary(video_summary);
   }
-  return 0;
+  return video_failed ? kExitFailure : 0;
 }
 
 }  // namespace
@@ -169,6 +206,7 @@ void addBenchGraspCommand(CLI::App& bench, int& exit_code) {
                       "Rate at which the script's targets are sampled (Hz, default 100)");
   command->add_flag("--json", options->json, "Print the result as one JSON object");
   command->add_flag("--no-progress", options->no_progress, "No progress line on a terminal");
+  addVideoOptions(*command, options->video);
   command->callback([options, &exit_code] { exit_code = benchGrasp(*options); });
 }
 

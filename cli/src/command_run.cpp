@@ -29,6 +29,7 @@
 #include "recording_options.hpp"
 #include "robot_options.hpp"
 #include "stop_signals.hpp"
+#include "video_options.hpp"
 #include "view_options.hpp"
 
 namespace crisp::cli {
@@ -68,6 +69,7 @@ struct RunOptions {
   session::RecordingOptions recording;  // --record-episodes (crisp-record(1))
   std::string view;                     // --view [ADDRESS:]PORT (crisp-run(1), VIEW)
   bool view_control = false;
+  VideoOptions video;  // --video, --video-camera (crisp-run(1), VIDEO)
 };
 
 // "0.5" (every kind) or "pose=0.2,joint=0.5,wrench=0.1,stiffness=1" (the kinds named).
@@ -257,6 +259,7 @@ json summaryJson(const session::RunReport& run) {
   if (!run.dds.is_null()) result["dds"] = run.dds;
   if (!run.recording.is_null()) result["recording"] = run.recording;
   if (!run.view.is_null()) result["view"] = run.view;
+  if (!run.video.is_null()) result["video"] = run.video;
   if (run.pick_and_place) result["pick_and_place"] = pickAndPlaceJson(*run.pick_and_place);
   if (run.gripper) result["gripper"] = session::gripperSummary(*run.gripper);
   return result;
@@ -364,6 +367,7 @@ void printRunSummary(const session::RunReport& run) {
                rt.cpu >= 0 ? std::to_string(rt.cpu) : "any");
   }
   if (!run.recording.is_null()) printRecordingSummary(run.recording);
+  if (!run.video.is_null()) printVideoSummary(run.video);
 }
 
 void validateOptions(const RunOptions& o) {
@@ -436,6 +440,7 @@ session::SessionConfig sessionConfig(const RunOptions& o) {
   }
   if (o.dds) targets.dds = o.dds_choice;
   if (!o.view.empty()) config.view = viewChoice(o.view, o.view_control);
+  config.video = videoChoice(o.video);
   return config;
 }
 
@@ -444,7 +449,7 @@ int runCommand(const RunOptions& options) {
   std::vector<NamedFile> inputs = {{"--targets", options.targets},
                                    {"--commands", options.recording.commands}};
   addRobotInputs(inputs, options.robot, options.parameters);
-  refuseOutputsOverInputs(inputs, {{"--log", options.log}});
+  refuseOutputsOverInputs(inputs, {{"--log", options.log}, {"--video", options.video.path}});
   const session::SessionConfig config = sessionConfig(options);
   // Everything that can be wrong is checked before the robot moves.
   session::Rig rig = session::buildRig(rigSpec(options));
@@ -619,6 +624,7 @@ void addRunCommand(CLI::App& app, int& exit_code, const session::RecordingOption
       ->add_option("--dds-joint-rate", d.joint_rate_hz, "DDS: joint_states rate (Hz, default 1000)")
       ->needs(dds_flag);
   addViewOptions(*command, options->view, options->view_control);
+  addVideoOptions(*command, options->video);
   if (recording != nullptr) {
     options->recording = *recording;
   } else {

@@ -24,6 +24,7 @@
 #include "file_roles.hpp"
 #include "recording_options.hpp"
 #include "stop_signals.hpp"
+#include "video_options.hpp"
 
 namespace crisp::cli {
 namespace {
@@ -65,6 +66,7 @@ struct TeleopOptions {
   int priority = 80;
   bool no_status = false;
   session::RecordingOptions recording;  // --record-episodes: the follower (crisp-record(1))
+  VideoOptions video;                   // --video: a camera of the follower
 };
 
 // "fr3:sim" or "fr3:can:can0".
@@ -300,6 +302,7 @@ session::TeleopConfig teleopConfig(const TeleopOptions& o) {
   c.record_path = o.record;
   c.plot_path = o.plot;
   c.recording = o.recording;
+  c.video = videoChoice(o.video);
   return c;
 }
 
@@ -309,7 +312,7 @@ int teleopCommand(const TeleopOptions& o) {
                            {"--follower-preset", o.follower_preset},
                            {"--operator", o.operator_path},
                            {"--commands", o.recording.commands}},
-                          {{"--record", o.record}, {"--plot", o.plot}});
+                          {{"--record", o.record}, {"--plot", o.plot}, {"--video", o.video.path}});
   const session::TeleopConfig config = teleopConfig(o);
   if (config.follower.backend == session::BackendKind::kCan && o.force_feedback != "off")
     std::cerr << "crisp teleop: warning: " << o.follower
@@ -368,11 +371,13 @@ int teleopCommand(const TeleopOptions& o) {
     std::cerr << "crisp teleop: warning: the recording lost " << s.record_drops << " rows\n";
   if (!report.plot_path.empty()) result["plot"] = report.plot_path;
   if (!report.recording.is_null()) result["recording"] = report.recording;
+  if (!report.video.is_null()) result["video"] = report.video;
   if (o.json) {
     printJson(result);
   } else {
     printTeleopSummary(result);
     if (!report.recording.is_null()) printRecordingSummary(report.recording);
+    if (!report.video.is_null()) printVideoSummary(report.video);
   }
   return report.failed() ? kExitFailure : 0;
 }
@@ -474,6 +479,7 @@ void addTeleopCommand(CLI::App& app, int& exit_code, const session::RecordingOpt
   command->add_option("--priority", options->priority,
                       "SCHED_FIFO priority with --realtime (1..99, default 80)");
   command->add_flag("--no-status", options->no_status, "No live status line on the terminal");
+  addVideoOptions(*command, options->video);
   if (recording != nullptr) {
     options->recording = *recording;
   } else {

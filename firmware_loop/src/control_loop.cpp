@@ -111,6 +111,13 @@ ControlLoop::ControlLoop(const Model& model, Backend& backend, ControlLaw& law,
                                   std::to_string(config.sample_fps));
     sample_ring_ = std::make_unique<SpscRing<TickRecord>>(config.sample_capacity);
   }
+  if (config.frame_capacity > 0) {
+    if (!(config.frame_fps > 0.0 && config.frame_fps <= config.rate_hz))
+      throw std::invalid_argument("frame rate must be within 0..loop rate (" +
+                                  std::to_string(config.rate_hz) + " Hz), got " +
+                                  std::to_string(config.frame_fps));
+    frame_ring_ = std::make_unique<SpscRing<TickRecord>>(config.frame_capacity);
+  }
   tau_cmd_ = VectorX::Zero(n);
   tau_previous_ = VectorX::Zero(n);
   safe_tau_ = VectorX::Zero(n);
@@ -853,6 +860,16 @@ void ControlLoop::tick(std::uint64_t index, std::int64_t latency_ns, std::int64_
     sample_ring_->push(r);  // a full ring counts a drop; the recorder sees the gap in ticks
     ++samples_taken_;
     next_sample_tick_ = sampleTick(samples_taken_, config_.rate_hz, config_.sample_fps);
+  }
+  if (frame_ring_ && index >= next_frame_tick_) {
+    if (free_running_) {
+      const timespec pause = toTimespec(50'000);
+      while (frame_ring_->full() && !stop_.load(std::memory_order_relaxed))
+        nanosleep(&pause, nullptr);
+    }
+    frame_ring_->push(r);  // a full ring counts a dropped frame
+    ++frames_taken_;
+    next_frame_tick_ = sampleTick(frames_taken_, config_.rate_hz, config_.frame_fps);
   }
 }
 

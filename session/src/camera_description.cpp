@@ -80,7 +80,7 @@ std::vector<CameraDescription> parseCameraDescriptions(const YAML::Node& node,
 
 std::vector<CameraDescription> chooseCameras(const std::vector<CameraDescription>& available,
                                              const std::vector<std::string>& specs,
-                                             const std::string& robot) {
+                                             const std::string& robot, const std::string& option) {
   std::vector<CameraDescription> chosen;
   std::set<std::string> taken;
   for (const std::string& spec : specs) {
@@ -90,16 +90,16 @@ std::vector<CameraDescription> chooseCameras(const std::vector<CameraDescription
     for (const CameraDescription& c : available)
       if (c.name == name) found = &c;
     if (found == nullptr)
-      throw SpecError("--camera " + spec + ": robot '" + robot + "' has no camera '" + name +
+      throw SpecError(option + " " + spec + ": robot '" + robot + "' has no camera '" + name +
                       "' (its cameras: " + knownCameras(available) + ")");
     if (!taken.insert(name).second)
-      throw SpecError("--camera " + spec + ": camera '" + name + "' is chosen twice");
+      throw SpecError(option + " " + spec + ": camera '" + name + "' is chosen twice");
     CameraDescription camera = *found;
     if (colon != std::string::npos) {
       int width = 0, height = 0;
       if (!parseSize(spec.substr(colon + 1), width, height) || !validSide(width) ||
           !validSide(height))
-        throw SpecError("--camera " + spec +
+        throw SpecError(option + " " + spec +
                         ": expected NAME or NAME:WIDTHxHEIGHT with sides of 1 to 4096 pixels "
                         "(e.g. " +
                         name + ":224x224)");

@@ -33,7 +33,8 @@ bool ddsAvailable() {
 }
 
 bool RunReport::failed() const {
-  return (statistics != nullptr && statistics->faulted()) || !log_error.empty() || recording_failed;
+  return (statistics != nullptr && statistics->faulted()) || !log_error.empty() ||
+         recording_failed || video_failed;
 }
 
 // What the session owns besides the loop, in the order it is made.
@@ -46,6 +47,7 @@ struct RunSession::Parts {
   std::unique_ptr<dds::RobotBridge> bridge;
 #endif
   std::unique_ptr<EpisodeRecording> recording;
+  std::unique_ptr<VideoRecording> video;  // --video
   // The running parameters, changed by the stream's lines and the bridge's requests.
   std::unique_ptr<LiveParameters> live;
   std::vector<MemorySample> memory;
@@ -156,6 +158,11 @@ RunSession::RunSession(Rig& rig, const SessionConfig& config)
   loop_config.schedule = p.schedule ? &*p.schedule : nullptr;
   loop_config.schedule_source = targets_name_;
   configureRecording(config_.recording, loop_config);
+  std::optional<CameraDescription> video_camera;
+  if (config_.video) {
+    video_camera = videoCamera(*config_.video, rig.robot.cameras, rig.robot.name);
+    configureVideo(*video_camera, loop_config);
+  }
   loop_ = std::make_unique<loop::ControlLoop>(model, rig.driven(), *p.law, loop_config);
 
   // The writers claim their mailboxes first (a second writer of a kind is refused, naming
@@ -188,6 +195,9 @@ RunSession::RunSession(Rig& rig, const SessionConfig& config)
        &rig.parameters.preset.parameters, &model, nlohmann::json::object(),
        rig.plant != nullptr && rig.plant->sceneObjects().has_cube, rig.robot.cameras, rig.plant},
       targets.stream && targets.stream_fd == 0, [this] { loop_->requestStop(); });
+  if (config_.video)
+    p.video =
+        VideoRecording::open(*config_.video, *video_camera, *loop_, rig.plant, rig.driven().name());
   memory_interval_s_ = config_.memory_interval_s;
   next_memory_sample_s_ = memory_interval_s_;
   if (config_.view)
@@ -210,6 +220,7 @@ RunSession::~RunSession() {
   parts_->view.reset();
   stream_.reset();
   parts_->recording.reset();
+  parts_->video.reset();
 #ifdef CRISP_WITH_DDS
   parts_->bridge.reset();
 #endif
@@ -229,6 +240,7 @@ loop::RealtimeReport RunSession::start() {
   {
     loop::SignalsBlocked blocked;  // the threads started here leave signals to the caller
     if (p.writer) p.writer->start();
+    if (p.video) p.video->start();
     realtime = loop_->start();
     started_ = true;
     if (stream_ && config_.targets.stream_fd >= 0) stream_->start();
@@ -355,6 +367,10 @@ const RunReport& RunSession::finish() {
     report.recording_failed = p.recording->failed();
   }
   if (p.view) report.view = viewReport(*p.view);
+  if (p.video) {
+    report.video = p.video->finish();
+    report.video_failed = p.video->failed();
+  }
   report_ = std::move(report);
   return *report_;
 }

@@ -102,6 +102,7 @@ struct TeleopSession::Parts {
   std::unique_ptr<teleop::Lockstep> lockstep;
   std::unique_ptr<loop::ControlLoop> leader_loop, follower_loop;
   std::unique_ptr<EpisodeRecording> recording;
+  std::unique_ptr<VideoRecording> video;  // reads the follower's loop: after it
   std::unique_ptr<teleop::RecordWriter> writer;
   std::string stop_cause;
   std::chrono::steady_clock::time_point wall_start;
@@ -201,6 +202,8 @@ TeleopSession::TeleopSession(const TeleopConfig& config) : parts_(std::make_uniq
   follower.interpose(
       std::make_unique<teleop::CoupledBackend>(*follower.backend, &p.contact, p.lockstep.get(), 1));
 
+  std::optional<CameraDescription> video_camera;
+  if (c.video) video_camera = videoCamera(*c.video, follower.robot.cameras, follower.robot.name);
   const auto loopConfig = [&](const Rig& rig, bool is_follower) {
     loop::LoopConfig lc;
     lc.rate_hz = c.rate_hz;
@@ -216,6 +219,7 @@ TeleopSession::TeleopSession(const TeleopConfig& config) : parts_(std::make_uniq
         lc.watchdog.timeout_s[static_cast<int>(kind)] =
             std::max(lc.watchdog.timeout_s[static_cast<int>(kind)], 3.0 / c.stream_rate_hz);
     if (is_follower) configureRecording(c.recording, lc);
+    if (is_follower && video_camera) configureVideo(*video_camera, lc);
     return lc;
   };
   p.leader_loop = std::make_unique<loop::ControlLoop>(*leader.model, leader.driven(), *p.leader_law,
@@ -243,6 +247,9 @@ TeleopSession::TeleopSession(const TeleopConfig& config) : parts_(std::make_uniq
                                          leader_loop->requestStop();
                                          follower_loop->requestStop();
                                        });
+  if (c.video)
+    p.video = VideoRecording::open(*c.video, *video_camera, *p.follower_loop, follower.plant,
+                                   follower.backend->name());
   if (p.ring)
     p.writer = std::make_unique<teleop::RecordWriter>(c.record_path, leader.model->dof(),
                                                       follower.model->dof(), *p.ring,
@@ -264,6 +271,7 @@ std::vector<std::string> TeleopSession::start() {
   loop::SignalsBlocked blocked;  // the threads started here leave signals to the caller
   if (p.writer) p.writer->start();
   if (p.recording) p.recording->start();
+  if (p.video) p.video->start();
   p.wall_start = std::chrono::steady_clock::now();
   // The follower first: the leader's bridge streams into it from its first tick.
   try {
@@ -334,6 +342,10 @@ const TeleopReport& TeleopSession::finish() {
   if (p.recording) {
     r.recording = p.recording->finish();
     r.recording_failed = p.recording->failed();
+  }
+  if (p.video) {
+    r.video = p.video->finish();
+    r.video_failed = p.video->failed();
   }
   p.report = std::move(r);
   return *p.report;

@@ -55,6 +55,11 @@ crisp_add_binary_test(test_teleop_cli test_teleop_cli.cpp)
 # The simulator's cameras: listed by crisp info, chosen with --camera, rendered into episodes.
 crisp_add_binary_test(test_camera_cli test_camera_cli.cpp ${CRISP_RENDERING_TEST_ENVIRONMENT})
 
+# --video on run, teleop, record and bench grasp: the MP4 decoded back by FFmpeg's libraries.
+crisp_add_binary_test(test_video_cli test_video_cli.cpp ${CRISP_RENDERING_TEST_ENVIRONMENT})
+find_package(ZLIB REQUIRED)
+target_link_libraries(test_video_cli PRIVATE PkgConfig::FFMPEG ZLIB::ZLIB)
+
 # `crisp record` and `crisp run --record-episodes` (--fast), the files read back by h5py.
 crisp_add_binary_test(test_record_cli test_record_cli.cpp)
 

@@ -68,6 +68,11 @@ struct LoopConfig {
   // for space there (no deadline to miss), a real-time one drops and counts.
   double sample_fps = 0.0;
   std::size_t sample_capacity = 0;
+  // Frames for a video (crisp-run(1), --video): the ticks at frame_fps go to a third SPSC ring
+  // of this capacity (power of two; 0: none), for a thread that renders and encodes them. The
+  // same policy as the samples': a free-running loop waits, a real-time one drops and counts.
+  double frame_fps = 0.0;
+  std::size_t frame_capacity = 0;
   // Scripted targets; must outlive the loop. The loop claims the pose and joint mailboxes
   // its samples write, under schedule_source. Its samples do not arm the watchdog (a script
   // is never silent) and do not count as targets_received.
@@ -123,6 +128,7 @@ class ControlLoop {
   std::uint64_t latestState(TickRecord& out) const noexcept { return state_.load(out); }
   SpscRing<TickRecord>* logRing() noexcept { return ring_.get(); }
   SpscRing<TickRecord>* sampleRing() noexcept { return sample_ring_.get(); }
+  SpscRing<TickRecord>* frameRing() noexcept { return frame_ring_.get(); }
   std::uint64_t ticks() const noexcept { return ticks_done_.load(std::memory_order_acquire); }
 
   double period() const noexcept { return period_s_; }
@@ -183,6 +189,9 @@ class ControlLoop {
   std::unique_ptr<SpscRing<TickRecord>> sample_ring_;
   std::uint64_t samples_taken_ = 0;
   std::uint64_t next_sample_tick_ = 0;
+  std::unique_ptr<SpscRing<TickRecord>> frame_ring_;
+  std::uint64_t frames_taken_ = 0;
+  std::uint64_t next_frame_tick_ = 0;
 
   // Loop-thread state.
   Data data_;

@@ -31,10 +31,11 @@ std::vector<CameraDescription> parseCameraDescriptions(const YAML::Node& node,
                                                        const std::string& file);
 
 // The cameras a run renders: one per --camera spec (NAME or NAME:WIDTHxHEIGHT), in the order
-// given, from the robot's own (`robot` names it in errors). Throws SpecError naming --camera
-// and the cameras the robot has.
+// given, from the robot's own (`robot` names it in errors). Throws SpecError naming the option
+// (--camera, or --video-camera) and the cameras the robot has.
 std::vector<CameraDescription> chooseCameras(const std::vector<CameraDescription>& available,
                                              const std::vector<std::string>& specs,
-                                             const std::string& robot);
+                                             const std::string& robot,
+                                             const std::string& option = "--camera");
 
 }  // namespace crisp::session

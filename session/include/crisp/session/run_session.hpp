@@ -21,6 +21,7 @@
 #include "crisp/session/live_view.hpp"
 #include "crisp/session/pick_and_place_run.hpp"
 #include "crisp/session/rig.hpp"
+#include "crisp/session/video_recording.hpp"
 
 namespace crisp::session {
 
@@ -68,6 +69,8 @@ struct SessionConfig {
   RecordingOptions recording;
   std::string command = "run";     // what the episode file's env_args name
   std::optional<ViewChoice> view;  // --view: the live view in a browser
+  // --video: a camera's video of the run.
+  std::optional<VideoChoice> video;
 };
 
 struct FaultReport {
@@ -126,13 +129,15 @@ struct RunReport {
   nlohmann::json dds;        // the bridge's statistics; null without DDS
   nlohmann::json recording;  // crisp-record(1)'s summary; null without recording
   nlohmann::json view;       // the live view's URL and counts; null without --view
+  nlohmann::json video;      // VideoRecording::finish(); null without --video
   bool recording_failed = false;
+  bool video_failed = false;
   // --demo pick-and-place: how it went.
   std::optional<PickAndPlaceReport> pick_and_place;
   // With a gripper: the last tick's record (its gripper_* fields), for the summary.
   std::optional<loop::TickRecord> gripper;
 
-  bool failed() const;  // a fault, a lost log or a lost episode
+  bool failed() const;  // a fault, a lost log, a lost episode or a video not written
 };
 
 class RunSession {

@@ -7,6 +7,7 @@
 // into a TeleopReport. `crisp teleop` and `crisp record --teleop` run it.
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "crisp/loop/realtime.hpp"
 #include "crisp/session/episode_recording.hpp"
 #include "crisp/session/rig.hpp"
+#include "crisp/session/video_recording.hpp"
 #include "crisp/teleop/teleop_bridge.hpp"
 
 namespace crisp::session {
@@ -57,6 +59,8 @@ struct TeleopConfig {
   std::string record_path;      // both arms per tick (CSV); empty: none
   std::string plot_path;        // an SVG of the follower's tracking; empty: none
   RecordingOptions recording;   // episodes of the follower
+  // --video: a camera of the follower.
+  std::optional<VideoChoice> video;
 };
 
 struct TeleopArmReport {
@@ -88,9 +92,11 @@ struct TeleopReport {
   std::string plot_path;     // empty: none
   nlohmann::json recording;  // null without recording
   bool recording_failed = false;
+  nlohmann::json video;  // VideoRecording::finish(); null without --video
+  bool video_failed = false;
   std::vector<std::string> realtime_problems;
 
-  bool failed() const { return !faults.empty() || recording_failed; }
+  bool failed() const { return !faults.empty() || recording_failed || video_failed; }
 };
 
 class TeleopSession {
