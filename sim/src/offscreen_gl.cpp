@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -27,6 +28,11 @@ struct OffscreenGl::Impl {
 
 namespace {
 
+// EGL gives every caller the same display of a platform, and eglTerminate ends it for all of
+// them: with two contexts (an episode's cameras and a video) the last to go terminates it.
+std::mutex display_users_mutex;
+int display_users = 0;
+
 [[noreturn]] void eglFailure(const char* step) {
   char code[16];
   std::snprintf(code, sizeof code, "0x%04x", static_cast<unsigned>(eglGetError()));
@@ -50,7 +56,14 @@ OffscreenGl::OffscreenGl() : impl_(std::make_unique<Impl>()) {
       get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
   if (impl_->display == EGL_NO_DISPLAY) eglFailure("eglGetPlatformDisplayEXT(surfaceless)");
   EGLint major = 0, minor = 0;
-  if (eglInitialize(impl_->display, &major, &minor) != EGL_TRUE) eglFailure("eglInitialize");
+  {
+    const std::lock_guard<std::mutex> lock(display_users_mutex);
+    if (eglInitialize(impl_->display, &major, &minor) != EGL_TRUE) {
+      impl_->display = EGL_NO_DISPLAY;
+      eglFailure("eglInitialize");
+    }
+    ++display_users;
+  }
   const EGLint attributes[] = {EGL_RED_SIZE,
                                8,
                                EGL_GREEN_SIZE,
@@ -83,7 +96,10 @@ OffscreenGl::~OffscreenGl() {
     release();
     eglDestroyContext(impl_->display, impl_->context);
   }
-  if (impl_->display != EGL_NO_DISPLAY) eglTerminate(impl_->display);
+  if (impl_->display != EGL_NO_DISPLAY) {
+    const std::lock_guard<std::mutex> lock(display_users_mutex);
+    if (--display_users == 0) eglTerminate(impl_->display);
+  }
 }
 
 bool OffscreenGl::makeCurrent() noexcept {
