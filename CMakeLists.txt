@@ -208,7 +208,7 @@ set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_NAME libcrisp-dev)
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_SECTION libdevel)
 # What crispConfig.cmake finds: the -dev packages of every library the static ones use.
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_DEPENDS
-    "crisp (= ${PROJECT_VERSION}), libeigen3-dev (>= 3.4), liburdfdom-dev, libtinyxml-dev, pkg-config, libyaml-cpp-dev, libfmt-dev, nlohmann-json3-dev, libmujoco-dev, libbullet-dev, libbullet-extras-dev, libceres-dev, cyclonedds-dev, libhdf5-dev, libwebsockets-dev")
+    "crisp (= ${PROJECT_VERSION}), libeigen3-dev (>= 3.4), liburdfdom-dev, libtinyxml-dev, pkg-config, libyaml-cpp-dev, libfmt-dev, nlohmann-json3-dev, libmujoco-dev, libbullet-dev, libbullet-extras-dev, libceres-dev, cyclonedds-dev, libhdf5-dev, libwebsockets-dev, libavcodec-dev, libavformat-dev, libswscale-dev")
 set(CPACK_COMPONENT_RUNTIME_DESCRIPTION "crisp command-line tool, robot descriptions, man pages, Python module")
 set(CPACK_COMPONENT_DEVELOPMENT_DESCRIPTION "crisp libraries and headers for your own programs")
 include(CPack)

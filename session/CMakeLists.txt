@@ -13,9 +13,12 @@ target_link_libraries(crisp_session
   PUBLIC crisp::core crisp::control crisp::presets crisp::sim crisp::loop crisp::can
          crisp::teleop crisp::record crisp::view nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp fmt::fmt)
-# --video: H.264 in MP4 through FFmpeg's libraries (Debian's libavcodec has libx264).
+# --video: H.264 in MP4 through FFmpeg's libraries (Debian's libavcodec has libx264), linked by
+# path so the exported static library needs no imported target of ours (PkgConfig::FFMPEG is
+# for the tests, which decode the files back).
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET GLOBAL libavcodec libavformat libavutil libswscale)
-target_link_libraries(crisp_session PRIVATE PkgConfig::FFMPEG)
+target_include_directories(crisp_session PRIVATE ${FFMPEG_INCLUDE_DIRS})
+target_link_libraries(crisp_session PRIVATE ${FFMPEG_LINK_LIBRARIES})
 # The DDS bridge when this build has it (CRISP_DDS): without it `--dds` is refused by name.
 if(TARGET crisp_dds)
   target_link_libraries(crisp_session PUBLIC crisp::dds)

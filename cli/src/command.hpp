@@ -34,6 +34,7 @@ void addRecordCommand(CLI::App& app, int& exit_code);
 void addBenchDdsCommand(CLI::App& bench, int& exit_code);
 void addBenchFaultsCommand(CLI::App& bench, int& exit_code);
 void addBenchGraspCommand(CLI::App& bench, int& exit_code);
+void addBenchCamerasCommand(CLI::App& bench, int& exit_code);
 void addCompleteCommand(CLI::App& app, int& exit_code);
 
 // Parses "v1,v2,...,vn" (n given) for options such as --q.

@@ -11,6 +11,7 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
   addBenchDdsCommand(*bench, exit_code);
   addBenchFaultsCommand(*bench, exit_code);
   addBenchGraspCommand(*bench, exit_code);
+  addBenchCamerasCommand(*bench, exit_code);
 }
 
 }  // namespace crisp::cli

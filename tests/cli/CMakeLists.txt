@@ -60,6 +60,9 @@ crisp_add_binary_test(test_video_cli test_video_cli.cpp ${CRISP_RENDERING_TEST_E
 find_package(ZLIB REQUIRED)
 target_link_libraries(test_video_cli PRIVATE PkgConfig::FFMPEG ZLIB::ZLIB)
 
+# `crisp bench cameras` at small durations: its figures consistent, bad usage named.
+crisp_add_binary_test(test_bench_cameras test_bench_cameras.cpp ${CRISP_RENDERING_TEST_ENVIRONMENT})
+
 # `crisp record` and `crisp run --record-episodes` (--fast), the files read back by h5py.
 crisp_add_binary_test(test_record_cli test_record_cli.cpp)
 
