@@ -69,6 +69,13 @@ CameraRenderer::CameraRenderer(const MujocoPlant& plant, const std::vector<Rende
   // The offscreen buffer holds the largest camera; smaller ones use its lower-left corner.
   s.m->vis.global.offwidth = width;
   s.m->vis.global.offheight = height;
+  // The shadow map sized for the image: MuJoCo's 4096 x 4096 is drawn for every frame, and on
+  // llvmpipe it cost more than the image itself (a 224x224 frame: 40 ms with it, 15 ms with 512,
+  // 8 ms without shadows; crisp bench cameras). Twice the image's largest side still draws the
+  // arm's and the cube's shadows crisp at that size.
+  int shadow = 512;
+  while (shadow < 2 * std::max(width, height) && shadow < s.m->vis.quality.shadowsize) shadow *= 2;
+  s.m->vis.quality.shadowsize = std::min(shadow, s.m->vis.quality.shadowsize);
   s.bottom_up.resize(static_cast<std::size_t>(3) * width * height);
   s.d = mj_makeData(s.m);
   if (s.d == nullptr) throw std::runtime_error("cameras: cannot allocate MuJoCo data");
