@@ -170,7 +170,9 @@ json baselineLoop(const BenchCamerasOptions& o) {
 json recordEpisode(const BenchCamerasOptions& o, bool fast, double seconds,
                    const std::vector<std::string>& cameras, const fs::path& dir) {
   session::Rig rig = tableRig(o, fast);
-  session::SessionConfig config = figureEight(o, seconds + 1.0);
+  // The loop ends 0.1 s after the episode's last sample: a recorder that keeps pace has saved it
+  // by then (and quit the run), one that is behind still renders the samples in the ring.
+  session::SessionConfig config = figureEight(o, seconds + 0.1);
   config.recording.directory = dir.string();
   config.recording.fps = 30.0;
   config.recording.episode_length = seconds;
