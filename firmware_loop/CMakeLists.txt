@@ -79,8 +79,11 @@ if(CRISP_DDS AND CRISP_DDS_SOURCES)
   add_library(crisp::dds ALIAS crisp_dds)
   target_include_directories(crisp_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                               $<BUILD_INTERFACE:${CRISP_IDL_OUT}>)
+  # Compressed camera images (sensor_msgs/CompressedImage): Debian's libjpeg-dev, libpng-dev.
+  find_package(JPEG REQUIRED)
+  find_package(PNG REQUIRED)
   target_link_libraries(crisp_dds PUBLIC crisp::loop CycloneDDS::ddsc nlohmann_json::nlohmann_json
-                                  PRIVATE fmt::fmt)
+                                  PRIVATE fmt::fmt JPEG::JPEG PNG::PNG)
   set_target_properties(crisp_dds PROPERTIES POSITION_INDEPENDENT_CODE ON)  # for a Python module
 else()
   message(STATUS "crisp: built without DDS (CRISP_DDS=OFF): crisp run --dds, crisp topics, "

@@ -64,9 +64,10 @@ struct RunOptions {
   bool no_status = false;
   double memory_interval = 60.0;  // s of loop time between RSS samples in the summary
   bool dds = false;
-  session::DdsChoice dds_choice;        // --dds (crisp-run(1), DDS)
-  session::RecordingOptions recording;  // --record-episodes (crisp-record(1))
-  std::string view;                     // --view [ADDRESS:]PORT (crisp-run(1), VIEW)
+  session::DdsChoice dds_choice;                    // --dds (crisp-run(1), DDS)
+  std::vector<const CLI::Option*> network_options;  // --namespace, --domain, --dds-interface
+  session::RecordingOptions recording;              // --record-episodes (crisp-record(1))
+  std::string view;                                 // --view [ADDRESS:]PORT (crisp-run(1), VIEW)
   bool view_control = false;
 };
 
@@ -280,6 +281,14 @@ void printDdsSummary(const json& dds) {
       fmt::print("  dds        {}: {} publisher(s) never matched ({} incompatible)\n", topic,
                  t["incompatible_qos_publishers"].get<int>(),
                  t["incompatible_qos_policy"].get<std::string>());
+  if (dds.contains("cameras"))
+    for (const json& c : dds["cameras"])
+      fmt::print(
+          "  dds        camera {} on {}: {} frames published, {} skipped, render {:.1f} ms "
+          "mean\n",
+          c["name"].get<std::string>(), c["image_topic"].get<std::string>(),
+          c["frames_published"].get<std::uint64_t>(), c["frames_skipped"].get<std::uint64_t>(),
+          c["render_ms_mean"].get<double>());
   const json& latency = dds["latency_us"]["to_tick"];
   if (latency["count"].get<std::uint64_t>() > 0)
     fmt::print("  dds        target to tick p50 {:.1f} us, p99 {:.1f} us ({} targets)\n",
@@ -396,6 +405,16 @@ void validateOptions(const RunOptions& o) {
         "stall_limit, else 0.5 on the sim and the emulated bus, 0.01 on motors)");
   if (!(o.sim.payload_kg >= 0.0)) throw UsageError("--payload must be >= 0 kg");
   if (!(o.memory_interval > 0.0)) throw UsageError("--memory-interval must be > 0 s");
+  // The cameras are recorded into episodes or published on ROS 2 topics.
+  if (!o.recording.cameras.empty() && o.recording.directory.empty() && !o.dds)
+    throw UsageError(
+        "--camera requires --record-episodes DIR or --dds (the cameras are recorded into "
+        "episodes or published on ROS 2 topics)");
+  for (const CLI::Option* network : o.network_options)
+    if (network->count() > 0 && !o.dds && o.recording.wire_cameras.empty())
+      throw UsageError(network->get_name() +
+                       " requires --dds or --wire-camera (where the topics are published or "
+                       "the cameras subscribed)");
 }
 
 session::RigSpec rigSpec(const RunOptions& o) {
@@ -603,14 +622,13 @@ void addRunCommand(CLI::App& app, int& exit_code, const session::RecordingOption
   session::DdsChoice& d = options->dds_choice;
   auto* dds_flag = command->add_flag("--dds", options->dds,
                                      "Targets in and state out on ROS 2 topics over Cyclone DDS");
-  command->add_option("--namespace", d.ns, "DDS: ROS 2 namespace of the topics (default: none)")
-      ->needs(dds_flag);
-  command->add_option("--domain", d.domain, "DDS: domain id (ROS_DOMAIN_ID, default 0)")
-      ->needs(dds_flag);
-  command
-      ->add_option("--dds-interface", d.interface,
-                   "DDS: network interface to use (default: loopback only)")
-      ->needs(dds_flag);
+  // Also where --wire-camera subscribes: checked in validateOptions.
+  options->network_options = {
+      command->add_option("--namespace", d.ns,
+                          "DDS: ROS 2 namespace of the topics (default: none)"),
+      command->add_option("--domain", d.domain, "DDS: domain id (ROS_DOMAIN_ID, default 0)"),
+      command->add_option("--dds-interface", d.interface,
+                          "DDS: network interface to use (default: loopback only)")};
   command
       ->add_option("--dds-pose-rate", d.pose_rate_hz,
                    "DDS: current_pose, current_twist, external_wrench rate (Hz, default 500)")
@@ -622,7 +640,7 @@ void addRunCommand(CLI::App& app, int& exit_code, const session::RecordingOption
   if (recording != nullptr) {
     options->recording = *recording;
   } else {
-    addRecordingOptions(*command, options->recording);
+    addRecordingOptions(*command, options->recording, false);
   }
   command->callback([options, realtime, &exit_code] {
     if (realtime->count() > 0 && options->realtime.empty()) options->realtime = "try";

@@ -4,7 +4,8 @@
 
 namespace crisp::cli {
 
-void addRecordingOptions(CLI::App& command, session::RecordingOptions& options) {
+void addRecordingOptions(CLI::App& command, session::RecordingOptions& options,
+                         bool camera_needs_directory) {
   auto* directory = command.add_option(
       "--record-episodes", options.directory,
       "Record episodes (HDF5, robomimic layout) into a new file in DIR; keys r s d q on a "
@@ -26,7 +27,30 @@ void addRecordingOptions(CLI::App& command, session::RecordingOptions& options) 
       .add_option("--episodes", options.episodes,
                   "With --episode-length: stop the run after this many episodes")
       ->needs(directory);
-  addCameraOption(command, options)->needs(directory);
+  CLI::Option* camera = addCameraOption(command, options);
+  if (camera_needs_directory) camera->needs(directory);
+  for (CLI::Option* wire : addWireCameraOptions(command, options)) wire->needs(directory);
+}
+
+std::vector<CLI::Option*> addWireCameraOptions(CLI::App& command,
+                                               session::RecordingOptions& options) {
+  CLI::Option* wire =
+      command
+          .add_option("--wire-camera", options.wire_cameras,
+                      "Record a ROS 2 camera driver's images over DDS into every sample "
+                      "(obs/NAME_image): sensor_msgs/Image on TOPIC (default "
+                      "camera/NAME/color/image_rect_raw) or CompressedImage on TOPIC/compressed, "
+                      "at WIDTHxHEIGHT (default: its first image's); repeatable")
+          ->type_name("NAME[:WIDTHxHEIGHT][=TOPIC]")
+          ->allow_extra_args(false);
+  CLI::Option* delay =
+      command
+          .add_option("--max-image-delay", options.max_image_delay,
+                      "A wire camera's frame older than this before its sample is stale "
+                      "(obs/NAME_image_stale; s, default 0.1)")
+          ->type_name("SECONDS")
+          ->needs(wire);
+  return {wire, delay};
 }
 
 CLI::Option* addCameraOption(CLI::App& command, session::RecordingOptions& options) {
@@ -46,6 +70,15 @@ void printRecordingSummary(const json& r) {
   fmt::print("             samples {} written of {} expected at {} fps, {} lost\n",
              r["samples_written"].get<std::uint64_t>(), r["samples_expected"].get<std::uint64_t>(),
              r["fps"].get<double>(), r["samples_lost"].get<std::uint64_t>());
+  if (!r["wire_cameras"].is_array()) return;
+  for (const json& c : r["wire_cameras"])
+    fmt::print(
+        "             camera {} from {}: {} frames received, {} of {} samples stale (older "
+        "than --max-image-delay), {} without a frame\n",
+        c["name"].get<std::string>(), c["topic"].get<std::string>(),
+        c["frames_received"].get<std::uint64_t>(), c["samples_stale"].get<std::uint64_t>(),
+        c["samples_captured"].get<std::uint64_t>(),
+        c["samples_without_frame"].get<std::uint64_t>());
 }
 
 }  // namespace crisp::cli

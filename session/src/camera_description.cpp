@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -107,6 +108,46 @@ std::vector<CameraDescription> chooseCameras(const std::vector<CameraDescription
       camera.height = height;
     }
     chosen.push_back(camera);
+  }
+  return chosen;
+}
+
+std::vector<WireCameraChoice> chooseWireCameras(const std::vector<std::string>& specs) {
+  std::vector<WireCameraChoice> chosen;
+  std::set<std::string> taken;
+  const auto nameCharacter = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+  };
+  for (const std::string& spec : specs) {
+    const auto bad = [&spec](const std::string& what) {
+      return SpecError("--wire-camera " + spec + ": " + what +
+                       " (expected NAME[:WIDTHxHEIGHT][=TOPIC], e.g. wrist:224x224 or "
+                       "wrist=/camera/wrist/color/image_rect_raw)");
+    };
+    const std::size_t equals = spec.find('=');
+    const std::string camera = spec.substr(0, equals);
+    const std::size_t colon = camera.find(':');
+    WireCameraChoice choice;
+    choice.name = camera.substr(0, colon);
+    if (choice.name.empty() || !std::all_of(choice.name.begin(), choice.name.end(), nameCharacter))
+      throw bad("the name must be letters, digits and _");
+    if (colon != std::string::npos &&
+        (!parseSize(camera.substr(colon + 1), choice.width, choice.height) ||
+         !validSide(choice.width) || !validSide(choice.height)))
+      throw bad("the size must be WIDTHxHEIGHT with sides of 1 to 4096 pixels");
+    if (equals != std::string::npos) {
+      choice.topic = spec.substr(equals + 1);
+      const bool valid = !choice.topic.empty() && choice.topic.back() != '/' &&
+                         std::all_of(choice.topic.begin(), choice.topic.end(),
+                                     [&](char c) { return nameCharacter(c) || c == '/'; }) &&
+                         choice.topic.find("//") == std::string::npos;
+      if (!valid) throw bad("the topic must be a ROS 2 name (letters, digits, _ and /)");
+    } else {
+      choice.topic = "camera/" + choice.name + "/color/image_rect_raw";
+    }
+    if (!taken.insert(choice.name).second)
+      throw bad("camera '" + choice.name + "' is chosen twice");
+    chosen.push_back(choice);
   }
   return chosen;
 }

@@ -18,6 +18,9 @@
 #include "crisp/record/keyboard_reader.hpp"
 #include "crisp/session/simulated_cameras.hpp"
 #include "crisp/session/spec_error.hpp"
+#ifdef CRISP_WITH_DDS
+#include "crisp/session/wire_cameras.hpp"
+#endif
 
 namespace crisp::session {
 namespace {
@@ -90,11 +93,18 @@ std::string envArgs(const RecordingMetadata& m, double fps, const record::Episod
   return json{{"env_name", "crisp/" + m.robot}, {"type", "crisp"}, {"env_kwargs", kwargs}}.dump();
 }
 
-json cameraNames(const SimulatedCameras* cameras) {
+// The recorded cameras, with the samples of saved episodes marked stale (wire cameras).
+json cameraNames(const record::FrameSource* cameras, const std::vector<std::uint64_t>& stale) {
   json names = json::array();
   if (cameras != nullptr)
-    for (const record::ImageStream& s : cameras->streams())
-      names.push_back({{"name", s.name}, {"width", s.width}, {"height", s.height}});
+    for (std::size_t i = 0; i < cameras->streams().size(); ++i) {
+      const record::ImageStream& s = cameras->streams()[i];
+      names.push_back({{"name", s.name},
+                       {"width", s.width},
+                       {"height", s.height},
+                       {"source", s.source},
+                       {"stale_samples", i < stale.size() ? stale[i] : 0}});
+    }
   return names;
 }
 
@@ -140,6 +150,10 @@ struct EpisodeRecording::Parts {
   std::unique_ptr<record::CommandLineReader> lines;
   std::unique_ptr<record::KeyboardReader> keys;
   std::unique_ptr<SimulatedCameras> cameras;  // before the recorder, which renders with them
+#ifdef CRISP_WITH_DDS
+  std::unique_ptr<WireCameras> wire;  // --wire-camera: before the recorder, which reads them
+#endif
+  record::FrameSource* frames = nullptr;  // the one of them in use
   std::unique_ptr<record::EpisodeRecorder> recorder;
   std::atomic<bool> quit{false};  // set on the recorder thread
   std::optional<json> summary;
@@ -188,6 +202,25 @@ std::unique_ptr<EpisodeRecording> EpisodeRecording::open(const RecordingOptions&
         "--camera: cameras are rendered by the simulator (--backend sim); this run's "
         "backend is " +
         metadata.backend);
+  const std::vector<WireCameraChoice> wire = chooseWireCameras(options.wire_cameras);
+  if (!wire.empty()) {
+#ifndef CRISP_WITH_DDS
+    throw SpecError(
+        "--wire-camera: this crisp was built without Cyclone DDS (install cyclonedds-dev and "
+        "cyclonedds-tools, then configure with -DCRISP_DDS=ON)");
+#endif
+    if (!cameras.empty())
+      throw SpecError(
+          "--wire-camera with --camera: an episode records either the simulator's cameras or "
+          "cameras on the wire");
+    if (metadata.free_running)
+      throw SpecError(
+          "--wire-camera: a camera on the wire delivers its frames in real time; not with "
+          "--fast");
+    if (!(options.max_image_delay > 0.0) || !std::isfinite(options.max_image_delay))
+      throw SpecError(
+          fmt::format("--max-image-delay: expected seconds > 0, got {}", options.max_image_delay));
+  }
   if (loop.sampleRing() == nullptr)
     throw std::logic_error("--record-episodes: the loop has no sample ring");
 
@@ -200,10 +233,23 @@ std::unique_ptr<EpisodeRecording> EpisodeRecording::open(const RecordingOptions&
     }
   }
   if (keys) parts->keys = std::make_unique<record::KeyboardReader>(parts->commands);
-  if (!cameras.empty())
+  if (!cameras.empty()) {
     parts->cameras = std::make_unique<SimulatedCameras>(*metadata.plant, cameras);
+    parts->frames = parts->cameras.get();
+  }
+#ifdef CRISP_WITH_DDS
+  if (!wire.empty()) {
+    try {
+      parts->wire =
+          std::make_unique<WireCameras>(loop, metadata.network, wire, options.max_image_delay);
+    } catch (const std::invalid_argument& e) {
+      throw SpecError(std::string("--wire-camera: ") + e.what());
+    }
+    parts->frames = parts->wire.get();
+  }
+#endif
   record::EpisodeLayout layout = episodeLayout(metadata, loop);
-  if (parts->cameras) layout.images = parts->cameras->streams();
+  if (parts->frames != nullptr) layout.images = parts->frames->streams();
   parts->file =
       std::make_unique<record::EpisodeFile>(episodeFilePath(options.directory, metadata.robot),
                                             envArgs(metadata, options.fps, layout), layout);
@@ -212,7 +258,7 @@ std::unique_ptr<EpisodeRecording> EpisodeRecording::open(const RecordingOptions&
   config.fps = options.fps;
   config.episode_length_s = options.episode_length;
   config.episodes = options.episodes;
-  config.frames = parts->cameras.get();
+  config.frames = parts->frames;
   Parts* raw = parts.get();
   parts->recorder = std::make_unique<record::EpisodeRecorder>(config, *parts->file,
                                                               *loop.sampleRing(), parts->commands,
@@ -240,6 +286,17 @@ json EpisodeRecording::finish() {
   if (parts_->lines) parts_->lines->stop();
   if (parts_->keys) parts_->keys->stop();
   const record::RecordingSummary s = parts_->recorder->finish();
+  json wire = nullptr;
+#ifdef CRISP_WITH_DDS
+  if (parts_->wire) {
+    parts_->wire->stop();
+    wire = parts_->wire->statistics();
+  }
+#endif
+  json stale_cameras = json::array();
+  if (parts_->frames != nullptr)
+    for (std::size_t i = 0; i < s.stale_samples.size(); ++i)
+      if (s.stale_samples[i] > 0) stale_cameras.push_back(parts_->frames->streams()[i].name);
   json demos = json::array();
   for (std::size_t i = 0; i < s.demos.size(); ++i)
     demos.push_back({{"name", s.demos[i]}, {"samples", s.demo_samples[i]}});
@@ -255,7 +312,9 @@ json EpisodeRecording::finish() {
                  {"samples_expected", s.samples_expected},
                  {"samples_written", s.samples_written},
                  {"samples_lost", s.samples_lost},
-                 {"cameras", cameraNames(parts_->cameras.get())},
+                 {"cameras", cameraNames(parts_->frames, s.stale_samples)},
+                 {"wire_cameras", wire},
+                 {"stale_cameras", stale_cameras},
                  {"frames_failed", s.frames_failed},
                  {"demos", demos},
                  {"quit", parts_->quit.load()},

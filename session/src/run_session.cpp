@@ -20,6 +20,7 @@
 #include "crisp/session/spec_error.hpp"
 #ifdef CRISP_WITH_DDS
 #include "crisp/dds/robot_bridge.hpp"
+#include "crisp/session/camera_broadcast.hpp"
 #endif
 
 namespace crisp::session {
@@ -44,6 +45,7 @@ struct RunSession::Parts {
   std::unique_ptr<loop::LogWriter> writer;
 #ifdef CRISP_WITH_DDS
   std::unique_ptr<dds::RobotBridge> bridge;
+  std::unique_ptr<CameraBroadcast> cameras;  // --dds --camera: on the bridge's participant
 #endif
   std::unique_ptr<EpisodeRecording> recording;
   // The running parameters, changed by the stream's lines and the bridge's requests.
@@ -75,6 +77,13 @@ dds::BridgeConfig bridgeConfig(const DdsChoice& choice, const presets::TopicName
   return config;
 }
 #endif
+
+// Wire cameras are subscribed where the bridge is (the defaults without --dds).
+dds::DdsConfig wireNetwork(const std::optional<DdsChoice>& choice) {
+  dds::DdsConfig network;
+  if (choice) network = {choice->domain, choice->ns, choice->interface};
+  return network;
+}
 
 CanReport canReport(const can::CanBackend& bus) {
   CanReport report;
@@ -173,6 +182,15 @@ RunSession::RunSession(Rig& rig, const SessionConfig& config)
     bridge.parameter_requests = p.live->requests();
     if (rig.robot.gripper) bridge.gripper_joints = rig.robot.gripper->joints;
     p.bridge = std::make_unique<dds::RobotBridge>(*loop_, bridge);
+    const std::vector<CameraDescription> cameras =
+        chooseCameras(rig.robot.cameras, config_.recording.cameras, rig.robot.name);
+    if (!cameras.empty() && rig.plant == nullptr)
+      throw SpecError(
+          "--camera: cameras are rendered by the simulator (--backend sim); this run's backend "
+          "is " +
+          rig.driven().name());
+    if (!cameras.empty())
+      p.cameras = std::make_unique<CameraBroadcast>(*loop_, *rig.plant, *p.bridge, cameras);
   }
 #endif
   if (targets.stream)
@@ -186,7 +204,8 @@ RunSession::RunSession(Rig& rig, const SessionConfig& config)
       config_.recording, *loop_,
       {config_.command, rig.robot.name, rig.parameters.name, rig.driven().name(), rig.rate_hz,
        &rig.parameters.preset.parameters, &model, nlohmann::json::object(),
-       rig.plant != nullptr && rig.plant->sceneObjects().has_cube, rig.robot.cameras, rig.plant},
+       rig.plant != nullptr && rig.plant->sceneObjects().has_cube, rig.robot.cameras, rig.plant,
+       wireNetwork(targets.dds), rig.free_running},
       targets.stream && targets.stream_fd == 0, [this] { loop_->requestStop(); });
   memory_interval_s_ = config_.memory_interval_s;
   next_memory_sample_s_ = memory_interval_s_;
@@ -211,6 +230,7 @@ RunSession::~RunSession() {
   stream_.reset();
   parts_->recording.reset();
 #ifdef CRISP_WITH_DDS
+  parts_->cameras.reset();
   parts_->bridge.reset();
 #endif
   parts_->writer.reset();
@@ -234,6 +254,7 @@ loop::RealtimeReport RunSession::start() {
     if (stream_ && config_.targets.stream_fd >= 0) stream_->start();
 #ifdef CRISP_WITH_DDS
     if (p.bridge) p.bridge->start();
+    if (p.cameras) p.cameras->start();
 #endif
     if (p.recording) p.recording->start();
     if (p.view) p.view->start();
@@ -280,6 +301,7 @@ const RunReport& RunSession::finish() {
   if (report_) return *report_;
   Parts& p = *parts_;
 #ifdef CRISP_WITH_DDS
+  if (p.cameras) p.cameras->stop();
   if (p.bridge) p.bridge->stop();
 #endif
   loop_->join();
@@ -349,6 +371,7 @@ const RunReport& RunSession::finish() {
   if (const can::CanBackend* bus = findCanBackend(rig_.driven())) report.can = canReport(*bus);
 #ifdef CRISP_WITH_DDS
   if (p.bridge) report.dds = dds::toJson(p.bridge->statistics());
+  if (p.cameras) report.dds["cameras"] = p.cameras->statistics();
 #endif
   if (p.recording) {
     report.recording = p.recording->finish();

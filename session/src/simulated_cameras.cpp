@@ -22,8 +22,8 @@ SimulatedCameras::SimulatedCameras(const sim::MujocoPlant& plant,
   for (const CameraDescription& c : cameras) streams_.push_back({c.name, c.width, c.height});
 }
 
-bool SimulatedCameras::capture(const loop::TickRecord& sample,
-                               std::uint8_t* const* images) noexcept {
+bool SimulatedCameras::capture(const loop::TickRecord& sample, std::uint8_t* const* images,
+                               record::FrameInfo* frames) noexcept {
   // The thread that renders yields to the loop's (nice 10): frames may wait in the sample ring,
   // ticks may not.
   if (!niced_) {
@@ -31,8 +31,10 @@ bool SimulatedCameras::capture(const loop::TickRecord& sample,
     niced_ = true;
   }
   renderer_->pose(sample);
-  for (std::size_t i = 0; i < streams_.size(); ++i)
+  for (std::size_t i = 0; i < streams_.size(); ++i) {
+    frames[i] = {sample.t, false};
     if (!renderer_->render(i, images[i])) return false;
+  }
   return true;
 }
 

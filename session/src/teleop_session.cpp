@@ -238,7 +238,9 @@ TeleopSession::TeleopSession(const TeleopConfig& config) : parts_(std::make_uniq
                                          {"mode", c.joint_mode ? "joint" : "pose"}},
                                         false,
                                         follower.robot.cameras,
-                                        follower.plant},
+                                        follower.plant,
+                                        {},
+                                        c.fast},
                                        false, [leader_loop, follower_loop] {
                                          leader_loop->requestStop();
                                          follower_loop->requestStop();

@@ -92,6 +92,10 @@ CameraRenderer::~CameraRenderer() = default;
 
 const std::vector<RenderCamera>& CameraRenderer::cameras() const noexcept { return impl_->cameras; }
 
+double CameraRenderer::fovyDegrees(std::size_t camera) const noexcept {
+  return impl_->m->cam_fovy[impl_->camera_ids[camera]];
+}
+
 void CameraRenderer::pose(const loop::TickRecord& record) noexcept {
   Impl& s = *impl_;
   mjtNum* qpos = s.d->qpos;

@@ -306,6 +306,9 @@ struct RobotBridge::Impl {
   // read back after would be off by the skipped ticks.)
   bool stamp_epoch_set = false;
   std::int64_t stamp_epoch_ns = 0;
+  // The same epoch for other threads (tickStamp()): stored once, then the flag released.
+  std::atomic<std::int64_t> shared_epoch_ns{0};
+  std::atomic<bool> shared_epoch_set{false};
   std::int64_t period_ns = 0;
   loop::TickRecord record;
   std::uint64_t records_seen = 0;  // latestState()'s count at the last look
@@ -639,6 +642,8 @@ void RobotBridge::Impl::observeState() {
     period_ns = static_cast<std::int64_t>(loop.period() * 1e9);
     stamp_epoch_ns = tick_clock.wakeTime(0, 0.0) + realtimeOffsetNs();
     stamp_epoch_set = true;
+    shared_epoch_ns.store(stamp_epoch_ns, std::memory_order_relaxed);
+    shared_epoch_set.store(true, std::memory_order_release);
   }
   if (probe.pending && record.tick >= probe.first_possible_tick) {
     if (!sameTarget(record, probe.pose)) {
@@ -827,5 +832,14 @@ void RobotBridge::stop() {
 }
 
 const BridgeStatistics& RobotBridge::statistics() const noexcept { return impl_->statistics; }
+
+const Participant& RobotBridge::participant() const noexcept { return impl_->participant; }
+
+std::optional<Stamp> RobotBridge::tickStamp(std::uint64_t tick) const noexcept {
+  if (!impl_->shared_epoch_set.load(std::memory_order_acquire)) return std::nullopt;
+  const std::int64_t epoch = impl_->shared_epoch_ns.load(std::memory_order_relaxed);
+  const auto period = static_cast<std::int64_t>(impl_->loop.period() * 1e9);  // as the bridge
+  return stampFromNanoseconds(epoch + static_cast<std::int64_t>(tick) * period);
+}
 
 }  // namespace crisp::dds

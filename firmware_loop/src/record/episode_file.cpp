@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <functional>
 #include <stdexcept>
 #include <type_traits>
@@ -211,7 +212,9 @@ EpisodeFile::~EpisodeFile() {
 
 std::string EpisodeFile::writeDemo(const std::vector<Record>& samples,
                                    std::uint64_t samples_expected, double fps,
-                                   const std::vector<std::vector<std::uint8_t>>& images) {
+                                   const std::vector<std::vector<std::uint8_t>>& images,
+                                   const std::vector<std::vector<double>>& image_times,
+                                   const std::vector<std::vector<std::uint8_t>>& image_stale) {
   prepareHdf5();
   const std::string name = "demo_" + std::to_string(next_demo_++);
   if (file_ < 0) throw std::runtime_error("the episode file " + path_ + " is closed");
@@ -259,9 +262,32 @@ std::string EpisodeFile::writeDemo(const std::vector<Record>& samples,
                     H5Gclose);
       check(stamps.ok(), "group image_timestamps");
       for (std::size_t i = 0; i < images.size(); ++i) {
-        writeFrames(o, layout_.images[i], samples.size(), images[i]);
-        writeMatrix(stamps.get(), layout_.images[i].name.c_str(), samples, 0,
-                    [](const Record& r, int) { return r.t; });
+        const ImageStream& stream = layout_.images[i];
+        writeFrames(o, stream, samples.size(), images[i]);
+        // A sample's index from its place in the vector (the columns are written in order).
+        const Record* first = samples.data();
+        const bool own_times = i < image_times.size();
+        check(!own_times || image_times[i].size() == samples.size(),
+              "the image timestamps of " + stream.name);
+        writeMatrix(stamps.get(), stream.name.c_str(), samples, 0,
+                    [&, own_times](const Record& r, int) {
+                      return own_times ? image_times[i][&r - first] : r.t;
+                    });
+        Handle dataset(H5Dopen2(o, (stream.name + "_image").c_str(), H5P_DEFAULT), H5Dclose);
+        check(dataset.ok(), "dataset " + stream.name + "_image");
+        writeString(dataset.get(), "source", stream.source);
+        if (!stream.marks_stale) continue;
+        const bool own_stale = i < image_stale.size();
+        check(!own_stale || image_stale[i].size() == samples.size(),
+              "the stale marks of " + stream.name);
+        std::int64_t stale = 0;
+        if (own_stale) stale = std::count(image_stale[i].begin(), image_stale[i].end(), 1);
+        writeColumns<std::uint8_t>(o, (stream.name + "_image_stale").c_str(), samples, 0,
+                                   [&, own_stale](const Record& r, int) -> std::uint8_t {
+                                     return own_stale ? image_stale[i][&r - first] : 0;
+                                   });
+        writeInt(dataset.get(), "stale_samples", stale);
+        writeDouble(dataset.get(), "max_image_delay_s", stream.max_image_delay_s);
       }
     }
     const double span = layout_.gripper_opening_max - layout_.gripper_opening_min;

@@ -24,6 +24,14 @@ EpisodeRecorder::EpisodeRecorder(const RecorderConfig& config, EpisodeFile& file
         1, static_cast<std::uint64_t>(std::llround(config.episode_length_s * config.fps)));
   summary_.path = file.path();
   summary_.fps = config.fps;
+  if (config.frames != nullptr) summary_.stale_samples.assign(config.frames->streams().size(), 0);
+}
+
+void EpisodeRecorder::clearEpisode() {
+  episode_.clear();
+  episode_images_.clear();
+  episode_image_times_.clear();
+  episode_image_stale_.clear();
 }
 
 EpisodeRecorder::~EpisodeRecorder() {
@@ -79,7 +87,10 @@ void EpisodeRecorder::take(const loop::TickRecord& sample) {
                config_.episodes;
   };
   if (!recording_ && auto_length_ > 0 && !finished()) apply({CommandKind::kStart});
-  if (!recording_) return;
+  if (!recording_) {
+    if (config_.frames != nullptr) config_.frames->pass(sample);
+    return;
+  }
   episode_.push_back(sample);
   captureFrames(sample);
   // An automatic episode spans its length in sample times, whether or not one went missing.
@@ -100,8 +111,7 @@ void EpisodeRecorder::apply(const RecorderCommand& command) {
       }
       recording_ = true;
       episode_first_ = sample_;
-      episode_.clear();
-      episode_images_.clear();
+      clearEpisode();
       if (config_.announce)
         fmt::print(stderr, "crisp: recording: episode started at t = {:.3f} s\n",
                    static_cast<double>(loop::sampleTick(sample_, config_.rate_hz, config_.fps)) /
@@ -127,18 +137,26 @@ void EpisodeRecorder::captureFrames(const loop::TickRecord& sample) {
   if (config_.frames == nullptr) return;
   const std::vector<ImageStream>& streams = config_.frames->streams();
   episode_images_.resize(streams.size());
+  episode_image_times_.resize(streams.size());
+  episode_image_stale_.resize(streams.size());
   frame_pointers_.resize(streams.size());
+  frame_infos_.assign(streams.size(), FrameInfo{sample.t, false});
   for (std::size_t i = 0; i < streams.size(); ++i) {
     std::vector<std::uint8_t>& frames = episode_images_[i];
     frames.resize(frames.size() + streams[i].bytes());
     frame_pointers_[i] = frames.data() + frames.size() - streams[i].bytes();
   }
-  if (config_.frames->capture(sample, frame_pointers_.data())) return;
-  if (summary_.frames_failed++ == 0)
-    fmt::print(stderr, "crisp: recording: error: the cameras could not render t = {:.3f} s\n",
-               sample.t);
-  for (std::size_t i = 0; i < streams.size(); ++i)
-    std::fill(frame_pointers_[i], frame_pointers_[i] + streams[i].bytes(), 0);
+  if (!config_.frames->capture(sample, frame_pointers_.data(), frame_infos_.data())) {
+    if (summary_.frames_failed++ == 0)
+      fmt::print(stderr, "crisp: recording: error: the cameras could not render t = {:.3f} s\n",
+                 sample.t);
+    for (std::size_t i = 0; i < streams.size(); ++i)
+      std::fill(frame_pointers_[i], frame_pointers_[i] + streams[i].bytes(), 0);
+  }
+  for (std::size_t i = 0; i < streams.size(); ++i) {
+    episode_image_times_[i].push_back(frame_infos_[i].t);
+    episode_image_stale_[i].push_back(frame_infos_[i].stale ? 1 : 0);
+  }
 }
 
 void EpisodeRecorder::save() {
@@ -155,7 +173,12 @@ void EpisodeRecorder::save() {
   const std::uint64_t expected = sample_ - episode_first_;
   const std::string name = file_.nextDemoName();
   try {
-    const std::string demo = file_.writeDemo(episode_, expected, config_.fps, episode_images_);
+    const std::string demo = file_.writeDemo(episode_, expected, config_.fps, episode_images_,
+                                             episode_image_times_, episode_image_stale_);
+    for (std::size_t i = 0; i < episode_image_stale_.size() && i < summary_.stale_samples.size();
+         ++i)
+      summary_.stale_samples[i] += static_cast<std::uint64_t>(
+          std::count(episode_image_stale_[i].begin(), episode_image_stale_[i].end(), 1));
     ++summary_.episodes_saved;
     summary_.samples_expected += expected;
     summary_.samples_written += episode_.size();
@@ -169,8 +192,7 @@ void EpisodeRecorder::save() {
     fmt::print(stderr, "crisp: recording: error: {}; the episode ({} samples) is lost\n", e.what(),
                episode_.size());
   }
-  episode_.clear();
-  episode_images_.clear();
+  clearEpisode();
 }
 
 void EpisodeRecorder::discard(const char* why) {
@@ -182,8 +204,7 @@ void EpisodeRecorder::discard(const char* why) {
   ++summary_.episodes_discarded;
   if (config_.announce)
     fmt::print(stderr, "crisp: recording: episode {} ({} samples)\n", why, episode_.size());
-  episode_.clear();
-  episode_images_.clear();
+  clearEpisode();
 }
 
 void EpisodeRecorder::quit() {
@@ -203,8 +224,7 @@ RecordingSummary EpisodeRecorder::finish() {
     fmt::print(stderr,
                "crisp: recording: the run ended during an episode ({} samples): not saved\n",
                episode_.size());
-    episode_.clear();
-    episode_images_.clear();
+    clearEpisode();
   }
   try {
     file_.close();

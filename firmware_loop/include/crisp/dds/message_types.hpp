@@ -20,6 +20,9 @@ using Float64MultiArrayMsg = std_msgs_msg_dds__Float64MultiArray_;
 using StringMsg = std_msgs_msg_dds__String_;
 using JointTrajectoryMsg = trajectory_msgs_msg_dds__JointTrajectory_;
 using PathMsg = nav_msgs_msg_dds__Path_;
+using ImageMsg = sensor_msgs_msg_dds__Image_;
+using CompressedImageMsg = sensor_msgs_msg_dds__CompressedImage_;
+using CameraInfoMsg = sensor_msgs_msg_dds__CameraInfo_;
 
 template <class Message>
 struct MessageType;
@@ -67,6 +70,22 @@ struct MessageType<JointTrajectoryMsg> {
 template <>
 struct MessageType<PathMsg> {
   static const dds_topic_descriptor_t* descriptor() { return &nav_msgs_msg_dds__Path__desc; }
+};
+template <>
+struct MessageType<ImageMsg> {
+  static const dds_topic_descriptor_t* descriptor() { return &sensor_msgs_msg_dds__Image__desc; }
+};
+template <>
+struct MessageType<CompressedImageMsg> {
+  static const dds_topic_descriptor_t* descriptor() {
+    return &sensor_msgs_msg_dds__CompressedImage__desc;
+  }
+};
+template <>
+struct MessageType<CameraInfoMsg> {
+  static const dds_topic_descriptor_t* descriptor() {
+    return &sensor_msgs_msg_dds__CameraInfo__desc;
+  }
 };
 
 // The DDS type name of a message, e.g. "geometry_msgs::msg::dds_::PoseStamped_".

@@ -39,12 +39,15 @@
 // (stdin, a script) can feed them too.
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "crisp/dds/bridge_statistics.hpp"
 #include "crisp/dds/dds_config.hpp"
+#include "crisp/dds/participant.hpp"
+#include "crisp/dds/ros_values.hpp"
 #include "crisp/dds/target_topic_names.hpp"
 #include "crisp/loop/control_loop.hpp"
 #include "crisp/loop/parameter_requests.hpp"
@@ -92,6 +95,14 @@ class RobotBridge {
   void start();  // after loop.start()
   void stop();   // before loop.join(); statistics() are final after it
   const BridgeStatistics& statistics() const noexcept;
+
+  // The participant the bridge's endpoints live on: more writers of the same robot (its
+  // cameras, crisp/session/camera_broadcast.hpp) go on it, from any thread.
+  const Participant& participant() const noexcept;
+  // The stamp the state topics give tick `tick` (the robot's clock on the wire: CLOCK_REALTIME
+  // of tick 0's deadline, fixed at the first tick the bridge saw, plus tick periods); nullopt
+  // until the bridge has seen a tick. Any thread.
+  std::optional<Stamp> tickStamp(std::uint64_t tick) const noexcept;
 
  private:
   struct Impl;

@@ -22,8 +22,16 @@
 //   with cameras (EpisodeLayout::images, e.g. --camera wrist):
 //   /data/demo_N/obs/<camera>_image        (N, H, W, 3) uint8 RGB, rows from the top, chunked
 //                                          one frame a chunk, deflate (HDF5's gzip filter)
+//                                          attribute "source": "simulator" or the DDS topic
 //   /data/demo_N/image_timestamps/<camera> (N,) float64 loop time of the state each frame
-//                                          shows (s; a simulated camera's: the sample's)
+//                                          shows (s; a simulated camera's: the sample's; a
+//                                          wire camera's: its message stamp on the loop's clock,
+//                                          NaN for a sample before its first frame)
+//   with a wire camera (ImageStream::marks_stale, crisp record --wire-camera):
+//   /data/demo_N/obs/<camera>_image_stale  (N,) uint8 1 where the sample's frame was older than
+//                                          max_image_delay_s (or there was none); the image
+//                                          dataset's attributes stale_samples (their count)
+//                                          and max_image_delay_s
 //   /data/demo_N/actions       (N, 7) the commanded target pose x y z qx qy qz qw (absolute,
 //                              base frame): what the controller tracked at that sample;
 //                              (N, 8) with a gripper: its commanded target, normalized (0
@@ -73,10 +81,13 @@ class EpisodeFile {
   // Writes the next demo_N and flushes; returns its name. Throws std::runtime_error naming
   // the file and the demo when HDF5 refuses (the demo number is not reused).
   // With images: one buffer per layout image stream, its frames one after another (one per
-  // sample, height x width x 3 bytes each).
+  // sample, height x width x 3 bytes each); per stream, each frame's time (FrameInfo::t;
+  // missing: the samples' times) and stale mark (missing: none stale).
   std::string writeDemo(const std::vector<loop::TickRecord>& samples,
                         std::uint64_t samples_expected, double fps,
-                        const std::vector<std::vector<std::uint8_t>>& images = {});
+                        const std::vector<std::vector<std::uint8_t>>& images = {},
+                        const std::vector<std::vector<double>>& image_times = {},
+                        const std::vector<std::vector<std::uint8_t>>& image_stale = {});
   void close();  // throws like writeDemo
   const std::string& path() const noexcept { return path_; }
   int demos() const noexcept { return demos_; }

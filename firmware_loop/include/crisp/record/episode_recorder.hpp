@@ -53,6 +53,8 @@ struct RecordingSummary {
   std::vector<std::string> demos;  // names written, in order
   std::vector<std::uint64_t> demo_samples;
   std::uint64_t frames_failed = 0;  // samples whose images could not be captured (left black)
+  // Per image stream (the file layout's order): samples in saved episodes marked stale.
+  std::vector<std::uint64_t> stale_samples;
 };
 
 class EpisodeRecorder {
@@ -95,7 +97,11 @@ class EpisodeRecorder {
   std::uint64_t episode_first_ = 0;  // sample index where the episode started
   std::vector<loop::TickRecord> episode_;
   std::vector<std::vector<std::uint8_t>> episode_images_;  // per stream, the episode's frames
+  std::vector<std::vector<double>> episode_image_times_;   // per stream, FrameInfo::t
+  std::vector<std::vector<std::uint8_t>> episode_image_stale_;
   std::vector<std::uint8_t*> frame_pointers_;
+  std::vector<FrameInfo> frame_infos_;
+  void clearEpisode();
   std::uint64_t auto_length_ = 0;  // samples per automatic episode
   RecordingSummary summary_;
 

@@ -37,4 +37,20 @@ std::vector<CameraDescription> chooseCameras(const std::vector<CameraDescription
                                              const std::vector<std::string>& specs,
                                              const std::string& robot);
 
+// A camera on the wire (crisp record --wire-camera NAME[:WIDTHxHEIGHT][=TOPIC], repeatable): a
+// ROS 2 camera driver's images recorded as obs/<NAME>_image.
+struct WireCameraChoice {
+  std::string name;
+  int width = 0;  // 0 with height 0: the size of the camera's first image
+  int height = 0;
+  // The ROS 2 topic of its sensor_msgs/Image (TOPIC/compressed: its CompressedImage), relative
+  // to the namespace unless it starts with /; default camera/<NAME>/color/image_rect_raw.
+  std::string topic;
+};
+
+// Throws SpecError naming --wire-camera and what was expected (a name of letters, digits and
+// _, a size of 1 to 4096 pixels a side, a topic of ROS 2 name characters), or a name chosen
+// twice.
+std::vector<WireCameraChoice> chooseWireCameras(const std::vector<std::string>& specs);
+
 }  // namespace crisp::session

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "crisp/control/parameters.hpp"
+#include "crisp/dds/dds_config.hpp"
 #include "crisp/loop/control_loop.hpp"
 #include "crisp/model/model.hpp"
 #include "crisp/session/camera_description.hpp"
@@ -25,6 +26,11 @@ struct RecordingOptions {
   // --camera NAME[:WIDTHxHEIGHT], repeatable: the simulator's cameras rendered into each
   // sample (obs/<NAME>_image), chosen from the robot's (chooseCameras).
   std::vector<std::string> cameras;
+  // --wire-camera NAME[:WIDTHxHEIGHT][=TOPIC], repeatable (crisp record): a ROS 2 camera
+  // driver's images over DDS into every sample (chooseWireCameras, WireCameras), stale beyond
+  // --max-image-delay seconds.
+  std::vector<std::string> wire_cameras;
+  double max_image_delay = 0.1;
 };
 
 // Before the loop is made: its sample ring at --fps.
@@ -44,6 +50,9 @@ struct RecordingMetadata {
   // among these; a run without a simulator has no cameras to render.
   std::vector<CameraDescription> robot_cameras;
   const sim::MujocoPlant* plant = nullptr;
+  // Where wire cameras are subscribed: the run's --domain, --namespace, --dds-interface.
+  dds::DdsConfig network;
+  bool free_running = false;  // --fast: loop time is not the cameras' time
 };
 
 class EpisodeRecording {

@@ -17,7 +17,8 @@ class SimulatedCameras : public record::FrameSource {
   SimulatedCameras(const sim::MujocoPlant& plant, const std::vector<CameraDescription>& cameras);
 
   const std::vector<record::ImageStream>& streams() const override { return streams_; }
-  bool capture(const loop::TickRecord& sample, std::uint8_t* const* images) noexcept override;
+  bool capture(const loop::TickRecord& sample, std::uint8_t* const* images,
+               record::FrameInfo* frames) noexcept override;
   void release() noexcept override { renderer_->release(); }
 
  private:

@@ -36,6 +36,9 @@ class CameraRenderer {
   CameraRenderer& operator=(const CameraRenderer&) = delete;
 
   const std::vector<RenderCamera>& cameras() const noexcept;
+  // Camera i's vertical field of view in the MJCF (<camera fovy>, degrees): with the image size,
+  // its pinhole intrinsics.
+  double fovyDegrees(std::size_t camera) const noexcept;
   // Poses the model as `record` shows it (once per record; every camera then renders it).
   void pose(const loop::TickRecord& record) noexcept;
   // Renders camera i of the last pose() into rgb: height x width x 3 bytes, rows from the top.
