@@ -20,7 +20,7 @@
 #include "crisp/dds/endpoint.hpp"
 #include "crisp/dds/image_decoding.hpp"
 #include "crisp/dds/participant.hpp"
-#include "crisp/dds/tick_clock.hpp"
+#include "crisp/dds/tick_grid.hpp"
 
 namespace crisp::session {
 namespace {
@@ -33,7 +33,9 @@ std::int64_t clockNs(clockid_t clock) noexcept {
 
 // How long a capture waits after its sample's time for frames stamped before it that are
 // still on their way (transport and decoding).
-constexpr std::int64_t kArrivalGraceNs = 20'000'000;
+constexpr std::int64_t kArrivalGraceNs = 50'000'000;
+// How long a capture waits for the thread to have seen a tick (it polls every millisecond).
+constexpr auto kClockWait = std::chrono::seconds(1);
 // Frames kept for samples the recorder has not reached (while it writes an episode): at most
 // this many bytes over all cameras, and at least kMinHeldFrames a camera.
 constexpr std::size_t kHeldBytes = std::size_t{256} << 20;
@@ -74,7 +76,7 @@ struct WireCameras::Impl {
   std::vector<Camera> cameras;
   std::vector<record::ImageStream> streams;
   mutable std::mutex mutex;
-  dds::TickClock clock;  // guarded by mutex
+  dds::TickGrid clock;  // guarded by mutex
   std::atomic<bool> stop_requested{false};
   std::thread thread;
   dds::RgbImage decoded;  // the thread's
@@ -83,7 +85,8 @@ struct WireCameras::Impl {
       : loop(l), participant(network), max_delay_s(delay), clock(l.period()) {}
   void run();
   void store(Camera& camera, const dds::Stamp& stamp, const std::string& problem);
-  // The sample's time on CLOCK_REALTIME (the tick's wake-up); nullopt before a tick was seen.
+  // The sample's time on CLOCK_REALTIME (its tick's deadline: the sample's loop time on the
+  // grid the loop ticks on); nullopt before a tick was seen.
   std::optional<std::int64_t> sampleTime(const loop::TickRecord& sample) const;
   static void dropBefore(Camera& camera, std::int64_t sample_ns);
 };
@@ -170,7 +173,7 @@ void WireCameras::Impl::run() {
 std::optional<std::int64_t> WireCameras::Impl::sampleTime(const loop::TickRecord& sample) const {
   if (!clock.calibrated()) return std::nullopt;
   const std::int64_t offset = clockNs(CLOCK_REALTIME) - clockNs(CLOCK_MONOTONIC);
-  return clock.wakeTime(sample.tick, sample.wakeup_latency_us) + offset;
+  return clock.deadline(sample.tick) + offset;
 }
 
 void WireCameras::Impl::dropBefore(Camera& c, std::int64_t sample_ns) {
@@ -247,9 +250,14 @@ bool WireCameras::capture(const loop::TickRecord& sample, std::uint8_t* const* i
                           record::FrameInfo* frames) noexcept {
   Impl& s = *impl_;
   std::optional<std::int64_t> sample_ns;
-  {
-    std::lock_guard<std::mutex> lock(s.mutex);
-    sample_ns = s.sampleTime(sample);
+  const auto clock_deadline = std::chrono::steady_clock::now() + kClockWait;
+  for (;;) {
+    {
+      std::lock_guard<std::mutex> lock(s.mutex);
+      sample_ns = s.sampleTime(sample);
+    }
+    if (sample_ns || std::chrono::steady_clock::now() > clock_deadline) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   // Frames stamped before the sample may still be on their way.
   if (sample_ns)

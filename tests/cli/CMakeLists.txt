@@ -101,3 +101,15 @@ if(NOT CRISP_SANITIZE)
                                     $<TARGET_FILE:crisp> ${CMAKE_CURRENT_BINARY_DIR}/view_browser)
   set_tests_properties(ViewBrowser PROPERTIES LABELS unit TIMEOUT 180 COST 50)
 endif()
+
+# Cameras on the wire: `crisp run --dds --camera` read by a ROS 2-style subscriber, and
+# `crisp record --wire-camera` fed by camera drivers written in the test (Image, PNG
+# CompressedImage), the episodes read back by h5py.
+if(TARGET crisp_dds)
+  find_package(PNG REQUIRED)
+  crisp_add_binary_test(test_wire_cameras test_wire_cameras.cpp
+                        ${CMAKE_SOURCE_DIR}/cli/src/child_process.cpp
+                        ${CRISP_RENDERING_TEST_ENVIRONMENT})
+  target_link_libraries(test_wire_cameras PRIVATE crisp::dds PNG::PNG)
+  target_include_directories(test_wire_cameras PRIVATE ${CMAKE_SOURCE_DIR}/cli/src)
+endif()

@@ -7,8 +7,10 @@
 // A thread of its own takes the messages as they come (best effort: it matches a driver's
 // sensor-data QoS and a reliable one), decodes them to RGB at the stream's size and keeps them,
 // by the stamp in their header (CLOCK_REALTIME, as ROS 2 stamps), until the recorder has gone
-// past them. It also watches the loop's ticks (dds::TickClock) so that a sample's time and a
-// frame's stamp are on one clock. The sample's frame is the newest one not newer than the
+// past them. It also watches the loop's ticks (dds::TickGrid) so that a sample's time and a
+// frame's stamp are on one clock: a sample is due at its tick's deadline, a frame's time in the
+// episode (image_timestamps) is its stamp's loop time on the loop's grid (which moves on when
+// the loop skips deadlines). The sample's frame is the newest one not newer than the
 // sample (it waits kArrivalGrace after the sample for frames still in flight); a frame older
 // than max_image_delay_s before the sample, or none, is stale: obs/<name>_image_stale marks
 // the sample, stderr says when a camera goes stale and comes back. A stamp of zero, or more
