@@ -39,12 +39,15 @@ void jpegFail(j_common_ptr info) {
   (*info->err->format_message)(info, error->message);
   std::longjmp(error->jump, 1);
 }
+// libjpeg's warnings (a corrupt stream it decodes anyway) would go to stderr, once per image.
+void jpegQuiet(j_common_ptr) {}
 
 std::string decodeJpeg(const std::uint8_t* data, std::size_t size, RgbImage& out) {
   jpeg_decompress_struct info{};
   JpegError error{};
   info.err = jpeg_std_error(&error.manager);
   error.manager.error_exit = jpegFail;
+  error.manager.output_message = jpegQuiet;
   if (setjmp(error.jump) != 0) {
     jpeg_destroy_decompress(&info);
     return std::string("JPEG: ") + error.message;

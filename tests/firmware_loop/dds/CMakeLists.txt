@@ -21,3 +21,12 @@ if(TARGET crisp_dds)
   crisp_add_test(test_dds_trajectory test_dds_trajectory.cpp)
   target_link_libraries(test_dds_trajectory PRIVATE crisp::dds crisp::presets)
 endif()
+
+# Cameras on the wire without a network: images decoded (each encoding, JPEG and PNG made by
+# libjpeg and libpng here), resized, pinhole intrinsics, the loop's grid across skipped ticks.
+if(TARGET crisp_dds)
+  find_package(JPEG REQUIRED)
+  find_package(PNG REQUIRED)
+  crisp_add_test(test_camera_wire test_camera_wire.cpp)
+  target_link_libraries(test_camera_wire PRIVATE crisp::dds JPEG::JPEG PNG::PNG)
+endif()
