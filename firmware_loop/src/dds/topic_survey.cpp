@@ -26,8 +26,8 @@ class MessageCounter {
 template <class Message>
 class TypedCounter : public MessageCounter {
  public:
-  TypedCounter(const Participant& participant, const std::string& topic)
-      : reader_(participant, topic, EndpointQos{true, 1, true}) {}
+  TypedCounter(const Participant& participant, const std::string& topic, bool reliable = true)
+      : reader_(participant, topic, EndpointQos{reliable, 1, true}) {}
   std::uint64_t take() override {
     return static_cast<std::uint64_t>(reader_.takeEach([](const Message&) {}));
   }
@@ -50,6 +50,13 @@ std::unique_ptr<MessageCounter> makeCounter(const Participant& participant,
     return std::make_unique<TypedCounter<Float64MultiArrayMsg>>(participant, topic);
   if (type == typeName<StringMsg>())
     return std::make_unique<TypedCounter<StringMsg>>(participant, topic);
+  // Cameras: best effort, which matches a driver's sensor-data QoS as well as a reliable one.
+  if (type == typeName<ImageMsg>())
+    return std::make_unique<TypedCounter<ImageMsg>>(participant, topic, false);
+  if (type == typeName<CompressedImageMsg>())
+    return std::make_unique<TypedCounter<CompressedImageMsg>>(participant, topic, false);
+  if (type == typeName<CameraInfoMsg>())
+    return std::make_unique<TypedCounter<CameraInfoMsg>>(participant, topic, false);
   return nullptr;
 }
 
