@@ -444,6 +444,8 @@ session::SessionConfig sessionConfig(const RunOptions& o) {
   config.log_path = o.log;
   config.memory_interval_s = o.memory_interval;
   config.recording = o.recording;
+  const session::DdsChoice& network = o.dds_choice;  // given with or without --dds
+  config.recording.wire_network = {network.domain, network.ns, network.interface};
   session::TargetSources& targets = config.targets;
   targets.demo = o.demo;
   // The pick-and-place is a script of smooth moves, not a policy's pattern: 100 Hz samples.

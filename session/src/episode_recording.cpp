@@ -240,8 +240,9 @@ std::unique_ptr<EpisodeRecording> EpisodeRecording::open(const RecordingOptions&
 #ifdef CRISP_WITH_DDS
   if (!wire.empty()) {
     try {
+      dds::validateConfig(options.wire_network);
       parts->wire =
-          std::make_unique<WireCameras>(loop, metadata.network, wire, options.max_image_delay);
+          std::make_unique<WireCameras>(loop, options.wire_network, wire, options.max_image_delay);
     } catch (const std::invalid_argument& e) {
       throw SpecError(std::string("--wire-camera: ") + e.what());
     }

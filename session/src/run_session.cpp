@@ -78,13 +78,6 @@ dds::BridgeConfig bridgeConfig(const DdsChoice& choice, const presets::TopicName
 }
 #endif
 
-// Wire cameras are subscribed where the bridge is (the defaults without --dds).
-dds::DdsConfig wireNetwork(const std::optional<DdsChoice>& choice) {
-  dds::DdsConfig network;
-  if (choice) network = {choice->domain, choice->ns, choice->interface};
-  return network;
-}
-
 CanReport canReport(const can::CanBackend& bus) {
   CanReport report;
   for (int j = 0; j < bus.motorCount(); ++j) {  // the joints' motors, then the gripper's
@@ -205,7 +198,7 @@ RunSession::RunSession(Rig& rig, const SessionConfig& config)
       {config_.command, rig.robot.name, rig.parameters.name, rig.driven().name(), rig.rate_hz,
        &rig.parameters.preset.parameters, &model, nlohmann::json::object(),
        rig.plant != nullptr && rig.plant->sceneObjects().has_cube, rig.robot.cameras, rig.plant,
-       wireNetwork(targets.dds), rig.free_running},
+       rig.free_running},
       targets.stream && targets.stream_fd == 0, [this] { loop_->requestStop(); });
   memory_interval_s_ = config_.memory_interval_s;
   next_memory_sample_s_ = memory_interval_s_;

@@ -239,7 +239,6 @@ TeleopSession::TeleopSession(const TeleopConfig& config) : parts_(std::make_uniq
                                         false,
                                         follower.robot.cameras,
                                         follower.plant,
-                                        {},
                                         c.fast},
                                        false, [leader_loop, follower_loop] {
                                          leader_loop->requestStop();

@@ -484,11 +484,12 @@ TEST(WireCameras, BadChoicesAreBadUsageNamingTheOption) {
   r = test::runShell(std::string(CRISP_BINARY) + " run --robot fr3 --duration 0.1 --domain 3 2>&1");
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_THAT(r.out, HasSubstr("--domain requires --dds or --wire-camera"));
-  // No camera driver: the size cannot be learnt, and the message says how to give it.
-  r = test::runShell(record + "--domain 211 --wire-camera side 2>&1");
+  // No camera driver: the size cannot be learnt, and the message says how to give it. The
+  // topics are under --namespace, given without --dds.
+  r = test::runShell(record + "--domain 211 --namespace nowhere --wire-camera side 2>&1");
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_THAT(r.out, HasSubstr("--wire-camera side: no image on "
-                               "rt/camera/side/color/image_rect_raw (sensor_msgs/Image)"));
+                               "rt/nowhere/camera/side/color/image_rect_raw (sensor_msgs/Image)"));
   EXPECT_THAT(r.out, HasSubstr("give the size as side:WIDTHxHEIGHT"));
 }
 

@@ -31,6 +31,9 @@ struct RecordingOptions {
   // --max-image-delay seconds.
   std::vector<std::string> wire_cameras;
   double max_image_delay = 0.1;
+  // Where wire cameras are subscribed: the run's --domain, --namespace and --dds-interface
+  // (given with or without --dds).
+  dds::DdsConfig wire_network;
 };
 
 // Before the loop is made: its sample ring at --fps.
@@ -50,8 +53,6 @@ struct RecordingMetadata {
   // among these; a run without a simulator has no cameras to render.
   std::vector<CameraDescription> robot_cameras;
   const sim::MujocoPlant* plant = nullptr;
-  // Where wire cameras are subscribed: the run's --domain, --namespace, --dds-interface.
-  dds::DdsConfig network;
   bool free_running = false;  // --fast: loop time is not the cameras' time
 };
 
