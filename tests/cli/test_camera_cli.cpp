@@ -49,7 +49,7 @@ TEST(CameraCli, BadChoicesAreBadUsageNamingTheOption) {
   EXPECT_THAT(r.out, HasSubstr("expected NAME or NAME:WIDTHxHEIGHT"));
   r = crisp("run --robot fr3 --fast --duration 0.1 --camera wrist");
   EXPECT_EQ(r.exit_code, 2) << r.out;
-  EXPECT_THAT(r.out, HasSubstr("--camera requires --record-episodes"));
+  EXPECT_THAT(r.out, HasSubstr("--camera requires --record-episodes DIR or --dds"));
   r = crisp("record --out " + dir +
             " --robot gen3 --fast --duration 0.1 --episode-length 0.05 "
             "--camera wrist");
