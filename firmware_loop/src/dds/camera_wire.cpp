@@ -30,7 +30,7 @@ CameraIntrinsics pinholeIntrinsics(int width, int height, double fovy_deg) {
 namespace {
 
 void fillCameraHeader(std_msgs_msg_dds__Header_& header, const Stamp& stamp,
-                const std::string& frame_id) {
+                      const std::string& frame_id) {
   header.stamp.sec = stamp.sec;
   header.stamp.nanosec = stamp.nanosec;
   header.frame_id = const_cast<char*>(frame_id.c_str());
