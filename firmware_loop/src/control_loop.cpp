@@ -16,6 +16,9 @@
 namespace crisp::loop {
 namespace {
 
+// A free-running loop waits while this many samples wait for the recorder (2 s at 30 fps).
+constexpr std::size_t kFreeRunningSampleLead = 64;
+
 std::int64_t nowNs() noexcept {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -111,6 +114,8 @@ ControlLoop::ControlLoop(const Model& model, Backend& backend, ControlLaw& law,
                                   std::to_string(config.sample_fps));
     sample_ring_ = std::make_unique<SpscRing<TickRecord>>(config.sample_capacity);
   }
+  if (config.control_capacity > 0)
+    control_ring_ = std::make_unique<SpscRing<TickRecord>>(config.control_capacity);
   tau_cmd_ = VectorX::Zero(n);
   tau_previous_ = VectorX::Zero(n);
   safe_tau_ = VectorX::Zero(n);
@@ -844,10 +849,22 @@ void ControlLoop::tick(std::uint64_t index, std::int64_t latency_ns, std::int64_
     }
     if (ring_->push(r)) ++stats_.log_records;
   }
+  // Before the sample ring: a recorder that has a sample's tick finds its control row queued.
+  if (control_ring_) {
+    if (free_running_) {
+      const timespec pause = toTimespec(50'000);
+      while (control_ring_->full() && !stop_.load(std::memory_order_relaxed))
+        nanosleep(&pause, nullptr);
+    }
+    control_ring_->push(r);  // a full ring counts a drop; the recorder sees the gap in ticks
+  }
   if (sample_ring_ && index >= next_sample_tick_) {
     if (free_running_) {
       const timespec pause = toTimespec(50'000);
-      while (sample_ring_->full() && !stop_.load(std::memory_order_relaxed))
+      // Not more than kFreeRunningSampleLead ahead of the recorder: --episodes stops a --fast run
+      // near the last episode's end, however long the recorder takes to write.
+      while (sample_ring_->queued() >= std::min(sample_ring_->capacity(), kFreeRunningSampleLead) &&
+             !stop_.load(std::memory_order_relaxed))
         nanosleep(&pause, nullptr);
     }
     sample_ring_->push(r);  // a full ring counts a drop; the recorder sees the gap in ticks

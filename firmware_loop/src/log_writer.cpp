@@ -10,6 +10,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "crisp/loop/log_values.hpp"
+
 namespace crisp::loop {
 namespace {
 
@@ -24,60 +26,12 @@ void appendField(std::string& out, T value, bool comma) {
   out.append(text, end);
 }
 
-// The value of a column of the log schema (joint: 0-based, for per-joint columns).
+// The value of a column of the log schema (joint: 0-based, for per-joint columns); flags and
+// tick as integers.
 void appendValue(const TickRecord& r, LogField field, int joint, std::string& out, bool comma) {
-  const auto offset = [field](LogField first) {
-    return static_cast<int>(field) - static_cast<int>(first);
-  };
-  switch (field) {
-    case LogField::kT:
-      return appendField(out, r.t, comma);
-    case LogField::kQ:
-      return appendField(out, r.q[joint], comma);
-    case LogField::kQd:
-      return appendField(out, r.qd[joint], comma);
-    case LogField::kTau:
-      return appendField(out, r.tau[joint], comma);
-    case LogField::kTauCmd:
-      return appendField(out, r.tau_cmd[joint], comma);
-    case LogField::kTargetX:
-    case LogField::kTargetY:
-    case LogField::kTargetZ:
-      return appendField(out, r.target_position[offset(LogField::kTargetX)], comma);
-    case LogField::kTargetQx:
-    case LogField::kTargetQy:
-    case LogField::kTargetQz:
-    case LogField::kTargetQw:
-      return appendField(out, r.target_quaternion[offset(LogField::kTargetQx)], comma);
-    case LogField::kEeX:
-    case LogField::kEeY:
-    case LogField::kEeZ:
-      return appendField(out, r.ee_position[offset(LogField::kEeX)], comma);
-    case LogField::kEeQx:
-    case LogField::kEeQy:
-    case LogField::kEeQz:
-    case LogField::kEeQw:
-      return appendField(out, r.ee_quaternion[offset(LogField::kEeQx)], comma);
-    case LogField::kErrorX:
-    case LogField::kErrorY:
-    case LogField::kErrorZ:
-    case LogField::kErrorRx:
-    case LogField::kErrorRy:
-    case LogField::kErrorRz:
-      return appendField(out, r.pose_error[offset(LogField::kErrorX)], comma);
-    case LogField::kPositionError:
-      return appendField(out, r.position_error, comma);
-    case LogField::kRotationError:
-      return appendField(out, r.rotation_error, comma);
-    case LogField::kFlags:
-      return appendField(out, r.flags, comma);
-    case LogField::kTick:
-      return appendField(out, r.tick, comma);
-    case LogField::kWakeupLatencyUs:
-      return appendField(out, r.wakeup_latency_us, comma);
-    case LogField::kComputeUs:
-      return appendField(out, r.compute_us, comma);
-  }
+  if (field == LogField::kFlags) return appendField(out, r.flags, comma);
+  if (field == LogField::kTick) return appendField(out, r.tick, comma);
+  appendField(out, logValue(r, field, joint), comma);
 }
 
 }  // namespace

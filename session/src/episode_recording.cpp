@@ -14,6 +14,7 @@
 
 #include "crisp/presets/presets.hpp"
 #include "crisp/record/command_line_reader.hpp"
+#include "crisp/record/control_stream.hpp"
 #include "crisp/record/episode_recorder.hpp"
 #include "crisp/record/keyboard_reader.hpp"
 #include "crisp/session/simulated_cameras.hpp"
@@ -27,6 +28,8 @@ using nlohmann::json;
 
 // The sample ring holds this many samples: over two minutes at 30 fps while a save writes.
 constexpr std::size_t kSampleCapacity = 1u << 12;
+// The control ring: 8 s of ticks at 1 kHz; its own thread drains it every 2 ms.
+constexpr std::size_t kControlCapacity = 1u << 13;
 
 // The controller parameters as JSON, from the preset YAML that reads back exactly.
 json yamlToJson(const YAML::Node& node) {
@@ -132,6 +135,7 @@ void configureRecording(const RecordingOptions& options, loop::LoopConfig& confi
                     config.rate_hz, options.fps));
   config.sample_fps = options.fps;
   config.sample_capacity = kSampleCapacity;
+  config.control_capacity = kControlCapacity;
 }
 
 struct EpisodeRecording::Parts {
@@ -139,7 +143,8 @@ struct EpisodeRecording::Parts {
   record::CommandQueue commands;
   std::unique_ptr<record::CommandLineReader> lines;
   std::unique_ptr<record::KeyboardReader> keys;
-  std::unique_ptr<SimulatedCameras> cameras;  // before the recorder, which renders with them
+  std::unique_ptr<SimulatedCameras> cameras;       // before the recorder, which renders with them
+  std::unique_ptr<record::ControlStream> control;  // before the recorder, which stops it
   std::unique_ptr<record::EpisodeRecorder> recorder;
   std::atomic<bool> quit{false};  // set on the recorder thread
   std::optional<json> summary;
@@ -188,8 +193,8 @@ std::unique_ptr<EpisodeRecording> EpisodeRecording::open(const RecordingOptions&
         "--camera: cameras are rendered by the simulator (--backend sim); this run's "
         "backend is " +
         metadata.backend);
-  if (loop.sampleRing() == nullptr)
-    throw std::logic_error("--record-episodes: the loop has no sample ring");
+  if (loop.sampleRing() == nullptr || loop.controlRing() == nullptr)
+    throw std::logic_error("--record-episodes: the loop has no sample or control ring");
 
   auto parts = std::make_unique<Parts>();
   if (!options.commands.empty()) {
@@ -204,6 +209,8 @@ std::unique_ptr<EpisodeRecording> EpisodeRecording::open(const RecordingOptions&
     parts->cameras = std::make_unique<SimulatedCameras>(*metadata.plant, cameras);
   record::EpisodeLayout layout = episodeLayout(metadata, loop);
   if (parts->cameras) layout.images = parts->cameras->streams();
+  layout.control = true;
+  parts->control = std::make_unique<record::ControlStream>(*loop.controlRing());
   parts->file =
       std::make_unique<record::EpisodeFile>(episodeFilePath(options.directory, metadata.robot),
                                             envArgs(metadata, options.fps, layout), layout);
@@ -213,6 +220,7 @@ std::unique_ptr<EpisodeRecording> EpisodeRecording::open(const RecordingOptions&
   config.episode_length_s = options.episode_length;
   config.episodes = options.episodes;
   config.frames = parts->cameras.get();
+  config.control = parts->control.get();
   Parts* raw = parts.get();
   parts->recorder = std::make_unique<record::EpisodeRecorder>(config, *parts->file,
                                                               *loop.sampleRing(), parts->commands,
@@ -257,11 +265,13 @@ json EpisodeRecording::finish() {
                  {"samples_lost", s.samples_lost},
                  {"cameras", cameraNames(parts_->cameras.get())},
                  {"frames_failed", s.frames_failed},
+                 {"control_rows_written", s.control_rows_written},
+                 {"control_rows_lost", s.control_rows_lost},
                  {"demos", demos},
                  {"quit", parts_->quit.load()},
                  {"file_error", s.file_error.empty() ? json(nullptr) : json(s.file_error)}};
   failed_ = !s.episodes_lost.empty() || s.samples_lost > 0 || !s.file_error.empty() ||
-            s.frames_failed > 0;
+            s.frames_failed > 0 || s.control_rows_lost > 0;
   parts_->summary = result;
   return result;
 }

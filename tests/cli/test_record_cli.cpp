@@ -56,7 +56,8 @@ TEST(RecordCli, FixedLengthEpisodesAreAllThereInTheRobomimicLayout) {
   EXPECT_EQ(r["samples_expected"], 90);
   EXPECT_EQ(r["samples_lost"], 0);
   EXPECT_TRUE(r["quit"].get<bool>());  // --episodes ended the run before --duration
-  EXPECT_LT(json::parse(run.out)["duration_s"].get<double>(), 4.0);
+  // At most 64 samples (2.1 s) ahead of the recorder, the free-running loop stops near 3 s.
+  EXPECT_LT(json::parse(run.out)["duration_s"].get<double>(), 3.0 + 64.0 / 30.0 + 0.3);
   const std::string path = r["path"];
   EXPECT_EQ(std::filesystem::path(path).parent_path(), dir);
   const test::CommandResult check = test::checkEpisodes(path, "demo_0:30,demo_1:30,demo_2:30", 30);
@@ -174,6 +175,29 @@ TEST(RecordCli, BadOptionsAreUsageErrorsNamingTheOption) {
               dir.string());
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("--fps"), std::string::npos) << run.err;
+}
+
+// A real-time record run (the loop at its deadlines, the recorder rendering nothing): every demo's
+// 1 kHz control stream is there, no row lost, and it is the log CSV of the same run, row for row.
+TEST(RecordCli, TheControlStreamOfEachDemoIsTheLogsRowsOfItsTicks) {
+  const auto dir = test::freshDirectory("cli_control");
+  const std::string log = (dir / "run.csv").string();
+  const CrispRun run = crisp("record --robot fr3 --demo figure-eight --duration 2 --json --out " +
+                             dir.string() + " --episode-length 0.5 --episodes 3 --log " + log);
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const json r = recording(run);
+  EXPECT_EQ(r["episodes_saved"], 3);
+  EXPECT_EQ(r["control_rows_lost"], 0);
+  // 15 samples a demo, at ticks 500 d + 0, 33 (rounded), ..., 467: 468 rows each.
+  EXPECT_EQ(r["control_rows_written"], 3 * 468);
+  const test::CommandResult check =
+      test::checkEpisodes(r["path"], "demo_0:15,demo_1:15,demo_2:15", 30);
+  EXPECT_EQ(check.exit_code, 0) << check.out;
+  const test::CommandResult against = test::runShell(
+      "/usr/bin/python3 " + std::string(CRISP_TEST_SUPPORT_DIR) + "/check_control_against_log.py " +
+      r["path"].get<std::string>() + " " + log + " 2>&1");
+  EXPECT_EQ(against.exit_code, 0) << against.out;
+  EXPECT_NE(against.out.find("ok"), std::string::npos) << against.out;
 }
 
 }  // namespace

@@ -1,10 +1,14 @@
 """Reads an episode file of crisp record with h5py and checks the robomimic layout.
 
 usage: check_episodes.py FILE --demos demo_0:30,demo_1:15 --fps 30 --rate 1000 --dof 7
-       --robot fr3 --preset cartesian_impedance [--gripper] [--object]
+       --robot fr3 --preset cartesian_impedance [--gripper] [--object] [--no-control]
 
 --gripper: the robot has a gripper (obs/gripper_opening, gripper_force, gripper_grasp and an
 8th action column, its normalized target); --object: the scene's object (obs/object_pose).
+
+Every demo's control stream (control/<column>, the log CSV's columns at every loop tick from
+its first sample to its last) is checked too: its columns, dtypes, compression, no tick
+missing, and sample k's state in the row of its tick.
 
 Prints one line per demo and "ok"; an assertion error (exit 1) says what differs.
 """
@@ -25,6 +29,7 @@ parser.add_argument("--robot", required=True)
 parser.add_argument("--preset", required=True)
 parser.add_argument("--gripper", action="store_true")
 parser.add_argument("--object", action="store_true")
+parser.add_argument("--no-control", action="store_true", help="written without the control stream")
 args = parser.parse_args()
 
 expected = {}
@@ -42,6 +47,47 @@ if args.gripper:
 if args.object:
     OBS["object_pose"] = 7
 KEYS = sorted(list(OBS) + (["gripper_grasp"] if args.gripper else []))
+
+
+def log_columns(dof):
+    """The log CSV's header (crisp/log/log_schema.hpp) for dof joints."""
+    joints = lambda prefix: [f"{prefix}{j + 1}" for j in range(dof)]
+    return (["t"] + joints("q") + joints("qd") + joints("tau") + joints("tau_cmd")
+            + [f"target_{a}" for a in ("x", "y", "z", "qx", "qy", "qz", "qw")]
+            + [f"ee_{a}" for a in ("x", "y", "z", "qx", "qy", "qz", "qw")]
+            + [f"e_{a}" for a in ("x", "y", "z", "rx", "ry", "rz")]
+            + ["position_error", "rotation_error", "flags", "tick", "wakeup_latency_us",
+               "compute_us"])
+
+
+def check_control(name, demo, n):
+    """control/: one row per tick from the first sample's to the last's, the samples among them."""
+    control = demo["control"]
+    columns = log_columns(args.dof)
+    assert control.attrs["columns"].split(",") == columns, control.attrs["columns"]
+    assert sorted(control.keys()) == sorted(columns), sorted(control.keys())
+    assert int(control.attrs["rows_lost"]) == 0, f"{name}: control rows lost"
+    ticks = demo["ticks"][()]
+    tick = control["tick"][()]
+    rows = int(ticks[-1] - ticks[0]) + 1
+    for column in columns:
+        d = control[column]
+        dtype = {"tick": np.uint64, "flags": np.uint32}.get(column, np.float64)
+        assert d.shape == (rows,) and d.dtype == dtype, f"{name}/control/{column}: {d.shape} {d.dtype}, expected ({rows},) {np.dtype(dtype)}"
+        assert d.compression == "gzip" and d.chunks is not None, f"{name}/control/{column}: {d.compression} {d.chunks}"
+    assert np.array_equal(tick, np.arange(ticks[0], ticks[-1] + 1, dtype=np.uint64)), f"{name}: control ticks not every tick"
+    assert np.allclose(control["t"][()], tick / args.rate), f"{name}: control t is not tick / rate"
+    k = (ticks - ticks[0]).astype(np.int64)  # the row of each sample's tick
+    obs = demo["obs"]
+    per_joint = {"q": "joint_positions", "qd": "joint_velocities", "tau": "joint_torques",
+                 "tau_cmd": "joint_torques_commanded"}
+    for prefix, key in per_joint.items():
+        stream = np.stack([control[f"{prefix}{j + 1}"][()][k] for j in range(args.dof)], axis=1)
+        assert np.array_equal(stream, obs[key][()]), f"{name}: control {prefix} at the sample ticks differs from obs/{key}"
+    for prefix, pos, quat in (("ee", "ee_pos", "ee_quat"), ("target", "target_pos", "target_quat")):
+        stream = np.stack([control[f"{prefix}_{a}"][()][k] for a in ("x", "y", "z", "qx", "qy", "qz", "qw")], axis=1)
+        assert np.array_equal(stream, np.hstack([obs[pos][()], obs[quat][()]])), f"{name}: control {prefix} pose differs from obs"
+    return rows
 
 with h5py.File(args.file, "r") as f:
     data = f["data"]
@@ -104,6 +150,8 @@ with h5py.File(args.file, "r") as f:
         span = (ticks[-1] - ticks[0]) / args.rate
         assert round(span * args.fps) == n - 1, f"{name}: {n} samples over {span} s"
         total += n
-        print(f"{name}: {n} samples, t {t[0]:.3f}..{t[-1]:.3f} s, obs {len(OBS)} keys, actions {actions.shape}")
+        rows = 0 if args.no_control else check_control(name, demo, n)
+        assert args.no_control or "control" in demo, f"{name}: no control stream"
+        print(f"{name}: {n} samples, t {t[0]:.3f}..{t[-1]:.3f} s, obs {len(OBS)} keys, actions {actions.shape}, control {rows} rows")
     assert int(data.attrs["total"]) == total, f"total {data.attrs['total']}, expected {total}"
 print("ok")

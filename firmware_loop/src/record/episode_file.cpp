@@ -2,10 +2,13 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <functional>
 #include <stdexcept>
 #include <type_traits>
 
+#include "crisp/log/log_schema.hpp"
+#include "crisp/loop/log_values.hpp"
 #include "crisp/sanitizer_build.hpp"
 
 // After a failed H5Fclose (a full disk) HDF5 keeps what it allocated for that file, and its
@@ -150,6 +153,59 @@ void writeFrames(hid_t group, const ImageStream& stream, std::size_t frames,
         "dataset " + name);
 }
 
+// The loop's every tick (control/<column>), one 1-D dataset per column of the log CSV under the
+// CSV's name, deflated in chunks of a few seconds.
+void writeControl(hid_t demo, const std::vector<loop::TickRecord>& rows, int dof,
+                  std::uint64_t lost) {
+  Handle group(H5Gcreate2(demo, "control", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  check(group.ok(), "group control");
+  const hsize_t count = rows.size();
+  Handle space(H5Screate_simple(1, &count, nullptr), H5Sclose);
+  Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (count > 0) {
+    const hsize_t chunk = std::min<hsize_t>(count, 4096);
+    // Byte shuffle first: a column's doubles differ in their low bytes, so that deflate at its
+    // fastest level finds the high ones repeated.
+    check(H5Pset_chunk(properties.get(), 1, &chunk) >= 0 && H5Pset_shuffle(properties.get()) >= 0 &&
+              H5Pset_deflate(properties.get(), 1) >= 0,
+          "group control (chunks)");
+  }
+  std::string columns;
+  std::vector<double> values(rows.size());
+  std::vector<std::uint64_t> ticks(rows.size());
+  std::vector<std::uint32_t> flags(rows.size());
+  for (const LogColumn& column : kLogColumns) {
+    for (int j = 0; j < (column.per_joint ? dof : 1); ++j) {
+      const std::string name = logColumnName(column.field, j);
+      columns += (columns.empty() ? "" : ",") + name;
+      hid_t file_type = H5T_IEEE_F64LE, memory_type = H5T_NATIVE_DOUBLE;
+      const void* buffer = values.data();
+      if (column.field == LogField::kTick) {
+        for (std::size_t i = 0; i < rows.size(); ++i) ticks[i] = rows[i].tick;
+        file_type = H5T_STD_U64LE;
+        memory_type = H5T_NATIVE_UINT64;
+        buffer = ticks.data();
+      } else if (column.field == LogField::kFlags) {
+        for (std::size_t i = 0; i < rows.size(); ++i) flags[i] = rows[i].flags;
+        file_type = H5T_STD_U32LE;
+        memory_type = H5T_NATIVE_UINT32;
+        buffer = flags.data();
+      } else {
+        for (std::size_t i = 0; i < rows.size(); ++i)
+          values[i] = loop::logValue(rows[i], column.field, j);
+      }
+      Handle dataset(H5Dcreate2(group.get(), name.c_str(), file_type, space.get(), H5P_DEFAULT,
+                                properties.get(), H5P_DEFAULT),
+                     H5Dclose);
+      check(dataset.ok() && (count == 0 || H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL,
+                                                    H5P_DEFAULT, buffer) >= 0),
+            "dataset control/" + name);
+    }
+  }
+  writeString(group.get(), "columns", columns);
+  writeInt(group.get(), "rows_lost", static_cast<std::int64_t>(lost));
+}
+
 using Record = loop::TickRecord;
 void writeMatrix(hid_t group, const char* name, const std::vector<Record>& samples, int columns,
                  const std::function<double(const Record&, int)>& value) {
@@ -181,7 +237,7 @@ std::vector<std::string> actionColumns(const EpisodeLayout& layout) {
 }
 
 EpisodeFile::EpisodeFile(const std::string& path, const std::string& env_args_json, int dof)
-    : EpisodeFile(path, env_args_json, EpisodeLayout{dof, false, 0.0, 0.08, false, {}}) {}
+    : EpisodeFile(path, env_args_json, EpisodeLayout{dof, false, 0.0, 0.08, false, {}, false}) {}
 
 EpisodeFile::EpisodeFile(const std::string& path, const std::string& env_args_json,
                          const EpisodeLayout& layout)
@@ -211,7 +267,8 @@ EpisodeFile::~EpisodeFile() {
 
 std::string EpisodeFile::writeDemo(const std::vector<Record>& samples,
                                    std::uint64_t samples_expected, double fps,
-                                   const std::vector<std::vector<std::uint8_t>>& images) {
+                                   const std::vector<std::vector<std::uint8_t>>& images,
+                                   const std::vector<Record>& control, std::uint64_t control_lost) {
   prepareHdf5();
   const std::string name = "demo_" + std::to_string(next_demo_++);
   if (file_ < 0) throw std::runtime_error("the episode file " + path_ + " is closed");
@@ -264,6 +321,7 @@ std::string EpisodeFile::writeDemo(const std::vector<Record>& samples,
                     [](const Record& r, int) { return r.t; });
       }
     }
+    if (layout_.control) writeControl(d, control, layout_.dof, control_lost);
     const double span = layout_.gripper_opening_max - layout_.gripper_opening_min;
     const double closed = layout_.gripper_opening_min;
     writeMatrix(d, "actions", samples, layout_.gripper ? 8 : 7,

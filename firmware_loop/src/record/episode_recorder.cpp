@@ -34,6 +34,7 @@ EpisodeRecorder::~EpisodeRecorder() {
 }
 
 void EpisodeRecorder::start() {
+  if (config_.control != nullptr) config_.control->start();
   thread_ = std::thread([this] {
     pthread_setname_np(pthread_self(), "crisp-record");
     while (!stop_.load(std::memory_order_acquire)) {
@@ -79,15 +80,25 @@ void EpisodeRecorder::take(const loop::TickRecord& sample) {
                config_.episodes;
   };
   if (!recording_ && auto_length_ > 0 && !finished()) apply({CommandKind::kStart});
-  if (!recording_) return;
+  if (!recording_) {
+    // The next episode starts at a later sample: the control rows up to this one are not needed.
+    if (config_.control != nullptr) config_.control->keepFrom(sample.tick + 1);
+    return;
+  }
   episode_.push_back(sample);
   captureFrames(sample);
   // An automatic episode spans its length in sample times, whether or not one went missing.
   if (auto_length_ > 0 && sample_ + 1 - episode_first_ >= auto_length_) {
+    // The last of --episodes stops the run before it is written (saved or lost, it is the
+    // last): a free-running loop does not run on while the demo's frames and rows are written.
+    const bool last =
+        config_.episodes > 0 &&
+        summary_.episodes_saved + static_cast<int>(summary_.episodes_lost.size()) + 1 >=
+            config_.episodes;
+    if (last) quit();
     ++sample_;  // the episode ends after this sample
     save();
     --sample_;
-    if (finished()) quit();
   }
 }
 
@@ -154,8 +165,15 @@ void EpisodeRecorder::save() {
   // The samples the episode should hold: every index from its start to the save.
   const std::uint64_t expected = sample_ - episode_first_;
   const std::string name = file_.nextDemoName();
+  control_rows_.clear();
+  std::uint64_t control_lost = 0;
+  if (config_.control != nullptr)
+    control_lost =
+        config_.control->take(episode_.front().tick, episode_.back().tick, control_rows_);
   try {
-    const std::string demo = file_.writeDemo(episode_, expected, config_.fps, episode_images_);
+    const std::string demo = file_.writeDemo(episode_, expected, config_.fps, episode_images_,
+                                             control_rows_, control_lost);
+    summary_.control_rows_written += control_rows_.size();
     ++summary_.episodes_saved;
     summary_.samples_expected += expected;
     summary_.samples_written += episode_.size();
@@ -171,6 +189,7 @@ void EpisodeRecorder::save() {
   }
   episode_.clear();
   episode_images_.clear();
+  control_rows_.clear();
 }
 
 void EpisodeRecorder::discard(const char* why) {
@@ -197,6 +216,13 @@ RecordingSummary EpisodeRecorder::finish() {
   stop_.store(true, std::memory_order_release);
   if (thread_.joinable()) thread_.join();
   drain();
+  if (config_.control != nullptr) {
+    config_.control->stop();
+    summary_.control_rows_lost = config_.control->rowsLost();
+    if (summary_.control_rows_lost > 0)
+      fmt::print(stderr, "crisp: recording: {} control rows lost (the control ring was full)\n",
+                 summary_.control_rows_lost);
+  }
   if (recording_) {
     recording_ = false;
     ++summary_.episodes_unsaved_at_exit;

@@ -7,3 +7,6 @@ target_link_libraries(test_record PRIVATE crisp::record)
 crisp_add_test(test_record_allocation test_record_allocation.cpp)
 target_link_libraries(test_record_allocation PRIVATE crisp_allocation_counter crisp::record
                                                      crisp::presets)
+
+crisp_add_test(test_control_stream test_control_stream.cpp)
+target_link_libraries(test_control_stream PRIVATE crisp::record)

@@ -1,7 +1,7 @@
 // Recording adds nothing to the heap on the loop thread: an FR3 loop on the MuJoCo plant
-// (as fast as possible) feeding its sample ring at 30 fps while the recorder thread buffers
-// episodes and writes them to HDF5. Every malloc and operator new on the loop thread between
-// its first and last tick is counted.
+// (as fast as possible) feeding its sample ring at 30 fps and its control ring every tick while
+// the recorder thread buffers episodes and writes them, with their control rows, to HDF5. Every
+// malloc and operator new on the loop thread between its first and last tick is counted.
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
@@ -40,14 +40,19 @@ TEST(RecordAllocation, SamplingAndWritingEpisodesAllocateNothingOnTheLoopThread)
   config.max_ticks = 3000;
   config.sample_fps = 30.0;
   config.sample_capacity = 64;  // small: the loop waits for the recorder while it writes
+  config.control_capacity = 256;
   config.on_ticks_begin = crisp::test::beginCountingOnThisThread;
   config.on_ticks_end = crisp::test::endCountingOnThisThread;
   loop::ControlLoop loop(model, plant, law, config);
 
   const auto dir = test::freshDirectory("allocation");
-  EpisodeFile file((dir / "episodes.hdf5").string(), "{}", 7);
+  EpisodeLayout layout;
+  layout.control = true;
+  EpisodeFile file((dir / "episodes.hdf5").string(), "{}", layout);
   CommandQueue commands;
+  ControlStream control(*loop.controlRing());
   RecorderConfig recorder_config;
+  recorder_config.control = &control;
   recorder_config.announce = false;
   recorder_config.episode_length_s = 0.9;
   EpisodeRecorder recorder(recorder_config, file, *loop.sampleRing(), commands, nullptr);
@@ -64,6 +69,10 @@ TEST(RecordAllocation, SamplingAndWritingEpisodesAllocateNothingOnTheLoopThread)
   EXPECT_EQ(s.samples_written, 81u);
   EXPECT_EQ(s.samples_lost, 0u);
   EXPECT_EQ(loop.sampleRing()->drops(), 0u);
+  // Every tick of the three episodes (27 samples of 0.9 s: ticks 0..867, 900..1767, 1800..2667).
+  EXPECT_EQ(s.control_rows_written, 3u * 868u);
+  EXPECT_EQ(s.control_rows_lost, 0u);
+  EXPECT_EQ(loop.controlRing()->drops(), 0u);
 }
 
 }  // namespace

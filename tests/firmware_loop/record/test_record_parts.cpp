@@ -79,8 +79,11 @@ TEST(EpisodeRecorder, CommandsAtSampleBoundariesDiscardsNeverReachTheFile) {
                    R"("joint_torques","joint_torques_commanded","ee_pos","ee_quat","target_pos",)"
                    R"("target_quat","external_wrench"],)"
                    R"("action_columns":["x","y","z","qx","qy","qz","qw"]}})",
-                   7);
+                   EpisodeLayout{7, false, 0.0, 0.08, false, {}, true});
   loop::SpscRing<loop::TickRecord> ring(512);
+  // The control stream: every tick, the samples' own records at theirs (as the loop pushes).
+  loop::SpscRing<loop::TickRecord> control_ring(8192);
+  ControlStream control(control_ring);
   CommandQueue queue;
   for (const char* line : {"start", "wait 1", "save", "start", "wait 0.5", "discard", "start",
                            "wait 0.5", "save", "wait 0.2", "quit"})
@@ -88,8 +91,22 @@ TEST(EpisodeRecorder, CommandsAtSampleBoundariesDiscardsNeverReachTheFile) {
   bool quit = false;
   RecorderConfig config;
   config.announce = false;
+  config.control = &control;
   EpisodeRecorder recorder(config, file, ring, queue, [&quit] { quit = true; });
-  for (std::uint64_t k = 0; k < 200; ++k) ASSERT_TRUE(ring.push(sampleAt(k)));
+  std::uint64_t tick = 0;
+  for (std::uint64_t k = 0; k < 200; ++k) {
+    const loop::TickRecord sample = sampleAt(k);
+    for (; tick < sample.tick; ++tick) {
+      loop::TickRecord between = sample;
+      between.tick = tick;
+      between.t = static_cast<double>(tick) / 1000.0;
+      between.q[0] = -1.0;  // not a sample's
+      ASSERT_TRUE(control_ring.push(between));
+    }
+    ASSERT_TRUE(control_ring.push(sample));
+    ++tick;
+    ASSERT_TRUE(ring.push(sample));
+  }
   const RecordingSummary s = recorder.finish();  // takes what is in the ring
   EXPECT_TRUE(quit);
   EXPECT_EQ(s.episodes_saved, 2);
@@ -97,6 +114,9 @@ TEST(EpisodeRecorder, CommandsAtSampleBoundariesDiscardsNeverReachTheFile) {
   EXPECT_EQ(s.samples_written, 45u);
   EXPECT_EQ(s.samples_expected, 45u);
   EXPECT_EQ(s.samples_lost, 0u);
+  // Each saved demo's ticks, first sample to last: 30 samples span 968, 15 span 468.
+  EXPECT_EQ(s.control_rows_written, 968u + 468u);
+  EXPECT_EQ(s.control_rows_lost, 0u);
   ASSERT_EQ(s.demos, (std::vector<std::string>{"demo_0", "demo_1"}));
   // The file says fr3 but was written without the gripper's columns (its layout by hand).
   const test::CommandResult check = test::checkEpisodes(path, "demo_0:30,demo_1:15", 30, 7, "fr3",
@@ -138,8 +158,9 @@ TEST(EpisodeRecorder, TheGripperAndTheObjectHaveTheirColumns) {
   }
   EXPECT_EQ(file.writeDemo(samples, 30, 30.0), "demo_0");
   file.close();
-  const test::CommandResult check = test::checkEpisodes(
-      path, "demo_0:30", 30, 7, "fr3", "cartesian_impedance", 1000.0, "--gripper --object");
+  const test::CommandResult check =
+      test::checkEpisodes(path, "demo_0:30", 30, 7, "fr3", "cartesian_impedance", 1000.0,
+                          "--gripper --object --no-control");
   EXPECT_EQ(check.exit_code, 0) << check.out;
   // The values themselves, column by column.
   const test::CommandResult values = test::runShell(

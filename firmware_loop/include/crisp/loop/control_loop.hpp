@@ -65,9 +65,13 @@ struct LoopConfig {
   bool wait_for_log_space = false;
   // Samples for an episode recorder: the ticks at sample_fps (sampleTick) also go to a
   // second SPSC ring of this capacity (power of two; 0: none). A free-running loop waits
-  // for space there (no deadline to miss), a real-time one drops and counts.
+  // while 64 samples (or a full ring) wait there (no deadline to miss; it keeps near the
+  // recorder), a real-time one drops and counts.
   double sample_fps = 0.0;
   std::size_t sample_capacity = 0;
+  // An episode recorder's 1 kHz control stream: every tick also goes to a third SPSC ring of
+  // this capacity (power of two; 0: none), waited for like the sample ring.
+  std::size_t control_capacity = 0;
   // Scripted targets; must outlive the loop. The loop claims the pose and joint mailboxes
   // its samples write, under schedule_source. Its samples do not arm the watchdog (a script
   // is never silent) and do not count as targets_received.
@@ -123,6 +127,7 @@ class ControlLoop {
   std::uint64_t latestState(TickRecord& out) const noexcept { return state_.load(out); }
   SpscRing<TickRecord>* logRing() noexcept { return ring_.get(); }
   SpscRing<TickRecord>* sampleRing() noexcept { return sample_ring_.get(); }
+  SpscRing<TickRecord>* controlRing() noexcept { return control_ring_.get(); }
   std::uint64_t ticks() const noexcept { return ticks_done_.load(std::memory_order_acquire); }
 
   double period() const noexcept { return period_s_; }
@@ -181,6 +186,7 @@ class ControlLoop {
   Seqlock<TickRecord> state_;
   std::unique_ptr<SpscRing<TickRecord>> ring_;
   std::unique_ptr<SpscRing<TickRecord>> sample_ring_;
+  std::unique_ptr<SpscRing<TickRecord>> control_ring_;
   std::uint64_t samples_taken_ = 0;
   std::uint64_t next_sample_tick_ = 0;
 

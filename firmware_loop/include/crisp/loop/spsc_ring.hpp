@@ -45,6 +45,12 @@ class SpscRing {
            slots_.size();
   }
 
+  // Producer side: pushed and not yet taken.
+  std::size_t queued() const noexcept {
+    return static_cast<std::size_t>(head_.load(std::memory_order_relaxed) -
+                                    tail_.load(std::memory_order_acquire));
+  }
+
   // Consumer side. False when empty.
   bool pop(T& out) noexcept {
     const std::uint64_t tail = tail_.load(std::memory_order_relaxed);

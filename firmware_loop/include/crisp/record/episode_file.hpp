@@ -24,6 +24,13 @@
 //                                          one frame a chunk, deflate (HDF5's gzip filter)
 //   /data/demo_N/image_timestamps/<camera> (N,) float64 loop time of the state each frame
 //                                          shows (s; a simulated camera's: the sample's)
+//   with the control stream (EpisodeLayout::control, every loop tick between the first and the
+//   last sample: M = ticks[N-1] - ticks[0] + 1 rows less any lost):
+//   /data/demo_N/control/<column> (M,)  one dataset per column of the log CSV, the CSV's names
+//                              (crisp/log/log_schema.hpp: t, q1..qn, ..., tick, compute_us);
+//                              tick uint64, flags uint32, the rest float64; chunked, deflate.
+//                              attrs: columns (the names in the CSV's order, comma-separated),
+//                              rows_lost. Sample k is the row whose tick equals ticks[k].
 //   /data/demo_N/actions       (N, 7) the commanded target pose x y z qx qy qz qw (absolute,
 //                              base frame): what the controller tracked at that sample;
 //                              (N, 8) with a gripper: its commanded target, normalized (0
@@ -52,6 +59,7 @@ struct EpisodeLayout {
   double gripper_opening_max = 0.08;
   bool object = false;
   std::vector<ImageStream> images;  // obs/<name>_image, one frame per sample
+  bool control = false;             // control/<column>: the loop's every tick
 };
 
 // The observation keys under obs/, in file order (the arm's alone, or for a layout).
@@ -73,10 +81,13 @@ class EpisodeFile {
   // Writes the next demo_N and flushes; returns its name. Throws std::runtime_error naming
   // the file and the demo when HDF5 refuses (the demo number is not reused).
   // With images: one buffer per layout image stream, its frames one after another (one per
-  // sample, height x width x 3 bytes each).
+  // sample, height x width x 3 bytes each). With the control stream: its rows, in tick order,
+  // and how many of the span's ticks are missing.
   std::string writeDemo(const std::vector<loop::TickRecord>& samples,
                         std::uint64_t samples_expected, double fps,
-                        const std::vector<std::vector<std::uint8_t>>& images = {});
+                        const std::vector<std::vector<std::uint8_t>>& images = {},
+                        const std::vector<loop::TickRecord>& control = {},
+                        std::uint64_t control_lost = 0);
   void close();  // throws like writeDemo
   const std::string& path() const noexcept { return path_; }
   int demos() const noexcept { return demos_; }

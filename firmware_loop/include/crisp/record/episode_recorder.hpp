@@ -17,6 +17,7 @@
 #include "crisp/loop/spsc_ring.hpp"
 #include "crisp/loop/tick_record.hpp"
 #include "crisp/record/command_queue.hpp"
+#include "crisp/record/control_stream.hpp"
 #include "crisp/record/episode_file.hpp"
 #include "crisp/record/frame_source.hpp"
 
@@ -31,6 +32,9 @@ struct RecorderConfig {
   bool announce = true;  // one line on stderr per start, save, discard
   // The images of each sample (the file's layout has its streams); null: none.
   FrameSource* frames = nullptr;
+  // The loop's every tick, stored with each demo (the file's layout has control); null: none.
+  // Started and stopped with the recorder.
+  ControlStream* control = nullptr;
 };
 
 struct LostEpisode {
@@ -53,6 +57,8 @@ struct RecordingSummary {
   std::vector<std::string> demos;  // names written, in order
   std::vector<std::uint64_t> demo_samples;
   std::uint64_t frames_failed = 0;  // samples whose images could not be captured (left black)
+  std::uint64_t control_rows_written = 0;  // in saved demos
+  std::uint64_t control_rows_lost = 0;     // gaps in the control stream's ticks, in the whole run
 };
 
 class EpisodeRecorder {
@@ -96,7 +102,8 @@ class EpisodeRecorder {
   std::vector<loop::TickRecord> episode_;
   std::vector<std::vector<std::uint8_t>> episode_images_;  // per stream, the episode's frames
   std::vector<std::uint8_t*> frame_pointers_;
-  std::uint64_t auto_length_ = 0;  // samples per automatic episode
+  std::vector<loop::TickRecord> control_rows_;  // a demo's, while it is written
+  std::uint64_t auto_length_ = 0;               // samples per automatic episode
   RecordingSummary summary_;
 
   std::atomic<bool> stop_{false};
