@@ -37,7 +37,7 @@ struct ReferenceState {
 };
 
 struct ReferenceLimits {
-  double min_lead = 0.05;         // s
+  double min_lead = 0.05;          // s
   double max_acceleration = 2.0;  // m/s^2 (position), rad/s^2 (rotation, joints)
 };
 
