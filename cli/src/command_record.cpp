@@ -68,6 +68,7 @@ void addRecordCommand(CLI::App& app, int& exit_code) {
   command->add_option("--episodes", r.episodes,
                       "With --episode-length: stop after this many episodes");
   addCameraOption(*command, r);
+  addImageSizeOption(*command, r);
   command->footer(
       "Every other option goes to crisp run (or crisp teleop with --teleop), e.g. --robot, "
       "--preset, --demo, --targets, --duration, --fast, --json. On a terminal: r start, s save, "

@@ -27,6 +27,15 @@ void addRecordingOptions(CLI::App& command, session::RecordingOptions& options) 
                   "With --episode-length: stop the run after this many episodes")
       ->needs(directory);
   addCameraOption(command, options)->needs(directory);
+  addImageSizeOption(command, options)->needs(directory);
+}
+
+CLI::Option* addImageSizeOption(CLI::App& command, session::RecordingOptions& options) {
+  return command
+      .add_option("--image-size", options.image_size,
+                  "Store every camera's frames at this size (the policy's input), resampled by "
+                  "area averaging from the rendered size; default: as rendered")
+      ->type_name("WIDTHxHEIGHT");
 }
 
 CLI::Option* addCameraOption(CLI::App& command, session::RecordingOptions& options) {
@@ -46,6 +55,9 @@ void printRecordingSummary(const json& r) {
   fmt::print("             samples {} written of {} expected at {} fps, {} lost\n",
              r["samples_written"].get<std::uint64_t>(), r["samples_expected"].get<std::uint64_t>(),
              r["fps"].get<double>(), r["samples_lost"].get<std::uint64_t>());
+  fmt::print("             control rows {} written (every tick of the demos), {} lost\n",
+             r["control_rows_written"].get<std::uint64_t>(),
+             r["control_rows_lost"].get<std::uint64_t>());
 }
 
 }  // namespace crisp::cli

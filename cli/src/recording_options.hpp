@@ -8,10 +8,12 @@
 
 namespace crisp::cli {
 
-// --record-episodes, --fps, --commands, --episode-length, --episodes, --camera.
+// --record-episodes, --fps, --commands, --episode-length, --episodes, --camera, --image-size.
 void addRecordingOptions(CLI::App& command, session::RecordingOptions& options);
 // --camera NAME[:WIDTHxHEIGHT], repeatable (crisp record's own, handed to run and teleop).
 CLI::Option* addCameraOption(CLI::App& command, session::RecordingOptions& options);
+// --image-size WIDTHxHEIGHT (crisp record's own too).
+CLI::Option* addImageSizeOption(CLI::App& command, session::RecordingOptions& options);
 
 void printRecordingSummary(const nlohmann::json& recording);
 

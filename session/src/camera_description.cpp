@@ -78,6 +78,10 @@ std::vector<CameraDescription> parseCameraDescriptions(const YAML::Node& node,
   return cameras;
 }
 
+bool parseImageSize(const std::string& text, int& width, int& height) {
+  return parseSize(text, width, height) && validSide(width) && validSide(height);
+}
+
 std::vector<CameraDescription> chooseCameras(const std::vector<CameraDescription>& available,
                                              const std::vector<std::string>& specs,
                                              const std::string& robot) {

@@ -17,6 +17,7 @@
 #include "crisp/record/control_stream.hpp"
 #include "crisp/record/episode_recorder.hpp"
 #include "crisp/record/keyboard_reader.hpp"
+#include "crisp/record/resized_frames.hpp"
 #include "crisp/session/simulated_cameras.hpp"
 #include "crisp/session/spec_error.hpp"
 
@@ -93,11 +94,19 @@ std::string envArgs(const RecordingMetadata& m, double fps, const record::Episod
   return json{{"env_name", "crisp/" + m.robot}, {"type", "crisp"}, {"env_kwargs", kwargs}}.dump();
 }
 
-json cameraNames(const SimulatedCameras* cameras) {
+// Each camera's stored size, and the size it was rendered at when --image-size resamples.
+json cameraNames(const SimulatedCameras* cameras, const record::FrameSource* stored) {
   json names = json::array();
-  if (cameras != nullptr)
-    for (const record::ImageStream& s : cameras->streams())
-      names.push_back({{"name", s.name}, {"width", s.width}, {"height", s.height}});
+  if (cameras == nullptr) return names;
+  for (std::size_t i = 0; i < cameras->streams().size(); ++i) {
+    const record::ImageStream& rendered = cameras->streams()[i];
+    const record::ImageStream& s = stored->streams()[i];
+    names.push_back({{"name", s.name},
+                     {"width", s.width},
+                     {"height", s.height},
+                     {"rendered_width", rendered.width},
+                     {"rendered_height", rendered.height}});
+  }
   return names;
 }
 
@@ -144,9 +153,11 @@ struct EpisodeRecording::Parts {
   std::unique_ptr<record::CommandLineReader> lines;
   std::unique_ptr<record::KeyboardReader> keys;
   std::unique_ptr<SimulatedCameras> cameras;       // before the recorder, which renders with them
+  std::unique_ptr<record::ResizedFrames> resized;  // --image-size: the frames resampled
   std::unique_ptr<record::ControlStream> control;  // before the recorder, which stops it
   std::unique_ptr<record::EpisodeRecorder> recorder;
-  std::atomic<bool> quit{false};  // set on the recorder thread
+  const record::FrameSource* recorder_frames = nullptr;  // what the episodes store
+  std::atomic<bool> quit{false};                         // set on the recorder thread
   std::optional<json> summary;
 };
 
@@ -193,6 +204,13 @@ std::unique_ptr<EpisodeRecording> EpisodeRecording::open(const RecordingOptions&
         "--camera: cameras are rendered by the simulator (--backend sim); this run's "
         "backend is " +
         metadata.backend);
+  int stored_width = 0, stored_height = 0;
+  if (!options.image_size.empty()) {
+    if (!parseImageSize(options.image_size, stored_width, stored_height))
+      throw SpecError("--image-size " + options.image_size +
+                      ": expected WIDTHxHEIGHT with sides of 1 to 4096 pixels (e.g. 224x224)");
+    if (cameras.empty()) throw SpecError("--image-size needs --camera NAME (the frames it sizes)");
+  }
   if (loop.sampleRing() == nullptr || loop.controlRing() == nullptr)
     throw std::logic_error("--record-episodes: the loop has no sample or control ring");
 
@@ -207,8 +225,14 @@ std::unique_ptr<EpisodeRecording> EpisodeRecording::open(const RecordingOptions&
   if (keys) parts->keys = std::make_unique<record::KeyboardReader>(parts->commands);
   if (!cameras.empty())
     parts->cameras = std::make_unique<SimulatedCameras>(*metadata.plant, cameras);
+  if (parts->cameras && stored_width > 0)
+    parts->resized =
+        std::make_unique<record::ResizedFrames>(*parts->cameras, stored_width, stored_height);
+  record::FrameSource* frames = parts->resized
+                                    ? static_cast<record::FrameSource*>(parts->resized.get())
+                                    : parts->cameras.get();
   record::EpisodeLayout layout = episodeLayout(metadata, loop);
-  if (parts->cameras) layout.images = parts->cameras->streams();
+  if (frames != nullptr) layout.images = frames->streams();
   layout.control = true;
   parts->control = std::make_unique<record::ControlStream>(*loop.controlRing());
   parts->file =
@@ -219,7 +243,8 @@ std::unique_ptr<EpisodeRecording> EpisodeRecording::open(const RecordingOptions&
   config.fps = options.fps;
   config.episode_length_s = options.episode_length;
   config.episodes = options.episodes;
-  config.frames = parts->cameras.get();
+  config.frames = frames;
+  parts->recorder_frames = frames;
   config.control = parts->control.get();
   Parts* raw = parts.get();
   parts->recorder = std::make_unique<record::EpisodeRecorder>(config, *parts->file,
@@ -263,7 +288,7 @@ json EpisodeRecording::finish() {
                  {"samples_expected", s.samples_expected},
                  {"samples_written", s.samples_written},
                  {"samples_lost", s.samples_lost},
-                 {"cameras", cameraNames(parts_->cameras.get())},
+                 {"cameras", cameraNames(parts_->cameras.get(), parts_->recorder_frames)},
                  {"frames_failed", s.frames_failed},
                  {"control_rows_written", s.control_rows_written},
                  {"control_rows_lost", s.control_rows_lost},

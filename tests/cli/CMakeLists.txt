@@ -54,6 +54,8 @@ crisp_add_binary_test(test_teleop_cli test_teleop_cli.cpp)
 
 # The simulator's cameras: listed by crisp info, chosen with --camera, rendered into episodes.
 crisp_add_binary_test(test_camera_cli test_camera_cli.cpp ${CRISP_RENDERING_TEST_ENVIRONMENT})
+# --image-size: the frames resampled to the policy's size.
+crisp_add_binary_test(test_image_size_cli test_image_size_cli.cpp ${CRISP_RENDERING_TEST_ENVIRONMENT})
 
 # `crisp record` and `crisp run --record-episodes` (--fast), the files read back by h5py.
 crisp_add_binary_test(test_record_cli test_record_cli.cpp)

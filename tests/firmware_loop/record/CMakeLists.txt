@@ -10,3 +10,6 @@ target_link_libraries(test_record_allocation PRIVATE crisp_allocation_counter cr
 
 crisp_add_test(test_control_stream test_control_stream.cpp)
 target_link_libraries(test_control_stream PRIVATE crisp::record)
+
+crisp_add_test(test_resized_frames test_resized_frames.cpp)
+target_link_libraries(test_resized_frames PRIVATE crisp::record crisp_allocation_counter)

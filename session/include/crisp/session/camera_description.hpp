@@ -30,6 +30,9 @@ struct CameraDescription {
 std::vector<CameraDescription> parseCameraDescriptions(const YAML::Node& node,
                                                        const std::string& file);
 
+// "WIDTHxHEIGHT" with sides of 1 to kMaxCameraSide pixels (--camera NAME:..., --image-size).
+bool parseImageSize(const std::string& text, int& width, int& height);
+
 // The cameras a run renders: one per --camera spec (NAME or NAME:WIDTHxHEIGHT), in the order
 // given, from the robot's own (`robot` names it in errors). Throws SpecError naming --camera
 // and the cameras the robot has.

@@ -25,6 +25,9 @@ struct RecordingOptions {
   // --camera NAME[:WIDTHxHEIGHT], repeatable: the simulator's cameras rendered into each
   // sample (obs/<NAME>_image), chosen from the robot's (chooseCameras).
   std::vector<std::string> cameras;
+  // --image-size WIDTHxHEIGHT: every camera's frames stored at this size (resampled by area
+  // averaging on the recorder thread); empty: as rendered.
+  std::string image_size;
 };
 
 // Before the loop is made: its sample ring at --fps.
