@@ -7,11 +7,13 @@
     robot.gripper.close()                                     # its gripper, if it has one
 
 Robot and Pose (robot.py), Gripper (gripper.py: crisp_py's calls and the grasp verdict),
-SimRobot and start_sim (sim.py), CartesianEnv and JointEnv (envs.py), Box, Dict and Discrete
+Camera (camera.py: a camera's newest image and its time), SimRobot and start_sim (sim.py;
+its cameras= renders the simulator's), CartesianEnv and JointEnv (envs.py), Box, Dict and Discrete
 spaces in numpy alone (spaces.py).
 """
 
 from . import rotations, spaces
+from .camera import Camera, CameraNotReadyError
 from .envs import CartesianEnv, JointEnv
 from .gripper import GRASP_STATES, Gripper, GripperNotReadyError
 from .robot import ParameterError, Pose, Robot, RobotNotReadyError
@@ -19,4 +21,4 @@ from .sim import SimRobot, robot_info, start_sim
 
 __all__ = ["ParameterError", "Pose", "Robot", "RobotNotReadyError", "SimRobot", "start_sim", "robot_info",
            "Gripper", "GripperNotReadyError", "GRASP_STATES",
-           "CartesianEnv", "JointEnv", "spaces", "rotations"]
+           "CartesianEnv", "JointEnv", "spaces", "rotations", "Camera", "CameraNotReadyError"]

@@ -7,7 +7,10 @@ Observations: joint_positions (n), joint_velocities (n), ee_pose (x, y, z, qx, q
 target (the pose target, 7, or the joint target, n) and external_wrench (fx..tz); with a
 gripper also gripper (its normalized value, 0 closed to 1 open, shape (1,)) and
 gripper_grasp (the verdict's code in crisp.GRASP_STATES: 0 none, 1 moving, 2 reached,
-3 held, 4 lost).
+3 held, 4 lost). With cameras=[...] (names of robot.cameras, or crisp.Camera objects; a
+crisp.SimRobot(cameras=...) gives its robot those), also images: {name: the camera's newest
+image}, each in Box(0, 255, (H, W, 3), uint8), and env.image_timestamps {name: the robot's
+time of the state it shows}.
 
 Actions: the arm's, and with a gripper one more value, last, whose meaning gripper_mode
 says (as crisp_gym's gripper modes): "absolute" (the target value, 0 closed to 1 open),
@@ -22,6 +25,7 @@ import time
 import numpy as np
 
 from . import rotations
+from .camera import Camera, image_space
 from ._checks import positive, vector
 from .gripper import GRASP_STATES
 from .robot import Pose
@@ -75,7 +79,7 @@ GRIPPER_MODES = ("absolute", "binary", "delta")
 class _RobotEnv(_EnvBase):
     def __init__(self, robot, *, control_frequency=30.0, max_episode_steps=300, reward_fn=None,
                  termination_fn=None, reset_noise=0.0, ready_timeout=10.0, gripper_mode=None,
-                 gripper_threshold=0.5, gripper_max_delta=0.1):
+                 gripper_threshold=0.5, gripper_max_delta=0.1, cameras=None):
         self.robot = robot
         self.control_frequency = positive(control_frequency, "control_frequency")
         if max_episode_steps is not None and int(max_episode_steps) < 1:
@@ -89,6 +93,7 @@ class _RobotEnv(_EnvBase):
         self.robot.wait_until_ready(ready_timeout)
         self.nq = len(robot.joint_values)
         self._setup_gripper(gripper_mode, gripper_threshold, gripper_max_delta, ready_timeout)
+        self._setup_cameras(cameras, ready_timeout)
         self._steps = 0
         self._next_step_time = None
         self._started = False
@@ -114,6 +119,26 @@ class _RobotEnv(_EnvBase):
         self._gripper_target = 1.0
         if self.gripper is not None:
             self.gripper.wait_until_ready(ready_timeout)
+
+    def _setup_cameras(self, cameras, ready_timeout):
+        """self.cameras {name: Camera}: the cameras= given, names looked up in robot.cameras;
+        each waited for until it has an image."""
+        available = getattr(self.robot, "cameras", None) or {}
+        chosen = {}
+        for camera in ([] if cameras is None else [cameras] if isinstance(cameras, str)
+                       else cameras):
+            if not isinstance(camera, Camera):
+                if camera not in available:
+                    raise ValueError(f"cameras: the robot has no camera {camera!r} (its cameras: "
+                                     f"{', '.join(available) or 'none'})")
+                camera = available[camera]
+            if camera.name in chosen:
+                raise ValueError(f"cameras: camera {camera.name!r} is chosen twice")
+            chosen[camera.name] = camera
+        self.cameras = chosen
+        self.image_timestamps = {}
+        for camera in chosen.values():
+            camera.wait_until_ready(ready_timeout)
 
     def _finish_spaces(self, arm_space, target_space, arm_names):
         """action_space (the arm's, and the gripper's value last), observation_space and
@@ -165,6 +190,9 @@ class _RobotEnv(_EnvBase):
         if self.gripper is not None:
             observations["gripper"] = spaces.Box(0.0, 1.0, shape=(1,), dtype=np.float64)
             observations["gripper_grasp"] = spaces.Discrete(len(GRASP_STATES))
+        if self.cameras:
+            observations["images"] = spaces.Dict(
+                {name: image_space(camera, spaces) for name, camera in self.cameras.items()})
         return spaces.Dict(observations)
 
     def _observation(self):
@@ -181,6 +209,12 @@ class _RobotEnv(_EnvBase):
         if self.gripper is not None:
             observation["gripper"] = np.array([self.gripper.value], dtype=np.float64)
             observation["gripper_grasp"] = np.int64(self.gripper.grasp_code)
+        if self.cameras:
+            observation["images"] = {}
+            for name, camera in self.cameras.items():
+                image, stamp, _ = camera.latest()
+                observation["images"][name] = image
+                self.image_timestamps[name] = stamp
         return observation
 
     def _wait_for_next_step(self):

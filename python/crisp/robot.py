@@ -156,6 +156,8 @@ class Robot:
     pose when a target is silent for 0.5 s) keeps them. The state properties hold the
     newest values received; they raise RuntimeError before the robot has answered. A robot
     with a gripper has it as robot.gripper (crisp.Gripper); else robot.gripper is None.
+    robot.cameras: {name: crisp.Camera}, the robot's cameras a client reads (a SimRobot's
+    connect() gives its simulated ones; empty otherwise).
     """
 
     def __init__(self, namespace="", domain=0, *, interface="", repeat_rate=50.0,
@@ -188,6 +190,7 @@ class Robot:
         self._target_pose = None
         self._target_joint = None
         self._gripper = None
+        self.cameras = {}
         self._closed = False
 
     # --- connection -------------------------------------------------------------------

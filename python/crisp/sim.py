@@ -8,6 +8,7 @@ import os
 from pathlib import Path
 
 from . import _crisp
+from .camera import Camera, camera_specs
 from .robot import Robot
 
 _instances = itertools.count()
@@ -40,11 +41,18 @@ class SimRobot:
     one of the robot's controller presets (default cartesian_impedance; joint_impedance for
     joint targets). A robot with a gripper (the fr3's and the panda's Franka Hand) has it
     simulated too: sim.connect().gripper, and its state in summary()["gripper"].
+
+    cameras: the simulator's cameras to render (the robot preset's, as `crisp info` lists
+    them): names, "NAME:WIDTHxHEIGHT" strings or a dict {name: (width, height) or None for
+    the preset's size}, e.g. cameras=["wrist", "front:224x224"]. Each is rendered at its
+    preset fps from the loop's newest state (off the 1 kHz thread) and read as a
+    crisp.Camera: sim.cameras[name], and robot.cameras of sim.connect(). An unknown camera is
+    a ValueError naming those the robot has.
     """
 
     def __init__(self, robot="fr3", preset=None, *, namespace=None, domain=None, scene="none",
                  payload=0.0, plant_friction=True, pose_rate=500.0, joint_rate=1000.0,
-                 data_dir=None, quiet=False):
+                 data_dir=None, quiet=False, cameras=None):
         instance = next(_instances)
         self.namespace = namespace if namespace is not None else \
             f"crisp_sim_{os.getpid()}_{instance}"
@@ -54,15 +62,24 @@ class SimRobot:
         self._native = _crisp.SimRobot(
             robot, preset or "", self.namespace, self.domain, 1000.0, float(pose_rate),
             float(joint_rate), scene, float(payload), bool(plant_friction),
-            data_dir if data_dir is not None else _installed_data_dir(), not quiet)
+            data_dir if data_dir is not None else _installed_data_dir(), not quiet,
+            camera_specs(cameras))
         self.info = self._native.info
+        native = self._native
+        self.cameras = {
+            c["name"]: Camera(c["name"], (c["width"], c["height"]), c["fps"],
+                              lambda i=i: native.camera_frame(i))
+            for i, c in enumerate(native.cameras)}
         self._native.start()
 
     def connect(self, timeout=10.0, **options):
-        """A crisp.Robot on this simulation, ready (wait_until_ready done)."""
+        """A crisp.Robot on this simulation, ready (wait_until_ready done), its cameras
+        (robot.cameras) this simulation's."""
         options.setdefault("home_config", self.info["home"])
         options.setdefault("joint_limits", (self.info["lower"], self.info["upper"]))
-        return Robot(self.namespace, self.domain, **options).wait_until_ready(timeout)
+        robot = Robot(self.namespace, self.domain, **options).wait_until_ready(timeout)
+        robot.cameras = dict(self.cameras)
+        return robot
 
     @property
     def running(self):

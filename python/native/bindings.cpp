@@ -11,12 +11,14 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <thread>
 
 #include "crisp/dds/robot_client.hpp"
+#include "sim_camera_feed.hpp"
 #include "sim_robot.hpp"
 
 namespace py = pybind11;
@@ -489,8 +491,10 @@ PYBIND11_MODULE(_crisp, m) {
       .def(py::init([](const std::string& robot, const std::string& preset, const std::string& ns,
                        int domain, double rate_hz, double pose_rate_hz, double joint_rate_hz,
                        const std::string& scene, double payload, bool plant_friction,
-                       const std::string& data_dir, bool report_to_stderr) {
+                       const std::string& data_dir, bool report_to_stderr,
+                       const std::vector<std::string>& cameras) {
              SimRobotOptions o;
+             o.cameras = cameras;
              o.robot = robot;
              o.preset = preset;
              o.ns = ns;
@@ -509,14 +513,43 @@ PYBIND11_MODULE(_crisp, m) {
            py::arg("robot"), py::arg("preset"), py::arg("namespace"), py::arg("domain"),
            py::arg("rate_hz"), py::arg("pose_rate_hz"), py::arg("joint_rate_hz"), py::arg("scene"),
            py::arg("payload"), py::arg("plant_friction"), py::arg("data_dir"),
-           py::arg("report_to_stderr"))
+           py::arg("report_to_stderr"), py::arg("cameras") = std::vector<std::string>{})
       .def("start", &SimRobot::start, Release())
       .def("stop", &SimRobot::stop, Release())
       .def_property_readonly("running", &SimRobot::running)
       .def_property_readonly("faulted", &SimRobot::faulted)
       .def_property_readonly("time", &SimRobot::time)
       .def("summary", &SimRobot::summary)
-      .def_property_readonly("info", [](const SimRobot& s) { return infoDict(s.info()); });
+      .def_property_readonly("info", [](const SimRobot& s) { return infoDict(s.info()); })
+      .def_property_readonly(
+          "cameras",
+          [](const SimRobot& s) {
+            py::list cameras;
+            if (const SimCameraFeed* feed = s.cameraFeed())
+              for (const session::CameraDescription& c : feed->cameras())
+                cameras.append(py::dict(py::arg("name") = c.name, py::arg("width") = c.width,
+                                        py::arg("height") = c.height, py::arg("fps") = c.fps));
+            return cameras;
+          })
+      .def(
+          "camera_frame",
+          [](const SimRobot& s, std::size_t camera) -> py::object {
+            const SimCameraFeed* feed = s.cameraFeed();
+            if (feed == nullptr || camera >= feed->cameras().size())
+              throw py::index_error("no camera " + std::to_string(camera));
+            CameraFrame frame;
+            {
+              py::gil_scoped_release release;
+              if (!feed->latest(camera, frame)) return py::none();
+            }
+            const session::CameraDescription& c = feed->cameras()[camera];
+            py::array_t<std::uint8_t> image({c.height, c.width, 3});
+            std::memcpy(image.mutable_data(), frame.rgb.data(), frame.rgb.size());
+            return py::make_tuple(image, frame.stamp, frame.frame);
+          },
+          py::arg("camera"),
+          "(image (H, W, 3) uint8, loop time of the state shown, frame count), or None before "
+          "the camera's first frame");
 
   m.def(
       "robot_info",

@@ -10,6 +10,7 @@
 #include "crisp/session/robot_plant.hpp"
 #include "crisp/session/run_session.hpp"
 #include "crisp/session/spec_error.hpp"
+#include "sim_camera_feed.hpp"
 
 namespace crisp::python {
 namespace {
@@ -93,6 +94,18 @@ struct SimRobot::Impl {
     } catch (const session::SpecError& e) {
       throw std::invalid_argument(e.what());
     }
+    if (!o.cameras.empty() && rig.plant != nullptr) {
+      std::vector<session::CameraDescription> chosen;
+      try {
+        chosen = session::chooseCameras(rig.robot.cameras, o.cameras, rig.robot.name);
+      } catch (const session::SpecError& e) {
+        // Named as the Python argument, not the command line's option.
+        const std::string text = e.what();
+        throw std::invalid_argument(text.rfind("--camera ", 0) == 0 ? "cameras: " + text.substr(9)
+                                                                    : text);
+      }
+      cameras = std::make_unique<SimCameraFeed>(*rig.plant, run->loop(), chosen);
+    }
   }
 
   static session::Rig build(const SimRobotOptions& o) {
@@ -107,6 +120,7 @@ struct SimRobot::Impl {
   session::Rig rig;
   RobotInfo info;
   std::unique_ptr<session::RunSession> run;
+  std::unique_ptr<SimCameraFeed> cameras;  // after the run: stopped and gone before its loop
   bool started = false;
   bool stopped = false;
 };
@@ -119,12 +133,14 @@ void SimRobot::start() {
   Impl& i = *impl_;
   if (i.started) return;
   i.run->start();
+  if (i.cameras) i.cameras->start();
   i.started = true;
 }
 
 void SimRobot::stop() {
   Impl& i = *impl_;
   if (!i.started || i.stopped) return;
+  if (i.cameras) i.cameras->stop();
   i.run->requestStop("stop");
   i.run->finish();
   i.stopped = true;
@@ -165,5 +181,6 @@ std::string SimRobot::summary() const {
 
 const RobotInfo& SimRobot::info() const { return impl_->info; }
 const SimRobotOptions& SimRobot::options() const { return impl_->options; }
+const SimCameraFeed* SimRobot::cameraFeed() const { return impl_->cameras.get(); }
 
 }  // namespace crisp::python

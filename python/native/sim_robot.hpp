@@ -22,6 +22,9 @@ struct SimRobotOptions {
   bool plant_friction = true;
   std::string data_dir;  // empty: crisp's usual search (CRISP_DATA_DIR, source tree, share/)
   bool report_to_stderr = true;
+  // The simulator's cameras to render (NAME or NAME:WIDTHxHEIGHT, as --camera), each at its
+  // preset fps, for SimRobot::cameraFeed().
+  std::vector<std::string> cameras;
 };
 
 // A robot's gripper as its preset declares it (gripper:), in crisp's units.
@@ -46,6 +49,8 @@ struct RobotInfo {
 // Throws std::invalid_argument for an unknown robot, std::runtime_error for a broken file.
 RobotInfo robotInfo(const std::string& robot, const std::string& data_dir);
 
+class SimCameraFeed;
+
 class SimRobot {
  public:
   // Loads everything (throws std::invalid_argument for bad options, std::runtime_error for
@@ -63,6 +68,8 @@ class SimRobot {
   std::string summary() const;  // JSON: ticks, faults (after stop()), DDS statistics
   const RobotInfo& info() const;
   const SimRobotOptions& options() const;
+  // The cameras of SimRobotOptions::cameras, rendering while the robot runs; null without.
+  const SimCameraFeed* cameraFeed() const;
 
  private:
   struct Impl;
