@@ -87,5 +87,29 @@ TEST(ImageSizeCli, BadSizesAndNoCameraAreBadUsageNamingTheOption) {
   EXPECT_THAT(r.out, HasSubstr("--image-size requires --record-episodes"));
 }
 
+// In real time, with two cameras rendered at 96x72 and stored at 48x48 on the recorder's
+// thread, one episode of 9 s: 8968 control rows, more than the loop's control ring holds (8192),
+// so only the stream's own thread draining it while the recorder renders keeps them all.
+TEST(ImageSizeCli, ARealTimeEpisodeLongerThanTheControlRingKeepsEveryRow) {
+  const std::string dir = test::freshDirectory("image_size_realtime").string();
+  const test::CommandResult run =
+      crisp("record --out " + dir +
+            " --robot fr3 --scene table-cube --demo figure-eight --duration 9.6 "
+            "--episode-length 9 --episodes 1 --camera front:96x72 --camera wrist:96x72 "
+            "--image-size 48x48 --json");
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const json r = recordingOf(run);
+  EXPECT_EQ(r["episodes_saved"], 1);
+  EXPECT_EQ(r["frames_failed"], 0);
+  EXPECT_EQ(r["samples_lost"], 0);
+  EXPECT_EQ(r["control_rows_lost"], 0);
+  // 270 samples, the last at tick round(269 * 1000 / 30) = 8967.
+  EXPECT_EQ(r["control_rows_written"], 8968);
+  const test::CommandResult check =
+      test::checkEpisodes(r["path"], "demo_0:270", 30, 7, "fr3", "cartesian_impedance", 1000.0,
+                          "--gripper --object --images front:48x48,wrist:48x48");
+  EXPECT_EQ(check.exit_code, 0) << check.out;
+}
+
 }  // namespace
 }  // namespace crisp

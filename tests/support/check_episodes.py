@@ -2,6 +2,7 @@
 
 usage: check_episodes.py FILE --demos demo_0:30,demo_1:15 --fps 30 --rate 1000 --dof 7
        --robot fr3 --preset cartesian_impedance [--gripper] [--object] [--no-control]
+       [--images NAME:WIDTHxHEIGHT,...]
 
 --gripper: the robot has a gripper (obs/gripper_opening, gripper_force, gripper_grasp and an
 8th action column, its normalized target); --object: the scene's object (obs/object_pose).
@@ -30,6 +31,7 @@ parser.add_argument("--preset", required=True)
 parser.add_argument("--gripper", action="store_true")
 parser.add_argument("--object", action="store_true")
 parser.add_argument("--no-control", action="store_true", help="written without the control stream")
+parser.add_argument("--images", default="", help="NAME:WIDTHxHEIGHT,...: the cameras' frames stored")
 args = parser.parse_args()
 
 expected = {}
@@ -46,7 +48,13 @@ if args.gripper:
     OBS.update({"gripper_opening": 1, "gripper_force": 1})
 if args.object:
     OBS["object_pose"] = 7
-KEYS = sorted(list(OBS) + (["gripper_grasp"] if args.gripper else []))
+IMAGES = {}
+for item in filter(None, args.images.split(",")):
+    name, size = item.split(":")
+    width, height = size.split("x")
+    IMAGES[name] = (int(width), int(height))
+KEYS = sorted(list(OBS) + (["gripper_grasp"] if args.gripper else [])
+              + [name + "_image" for name in IMAGES])
 
 
 def log_columns(dof):
@@ -150,6 +158,12 @@ with h5py.File(args.file, "r") as f:
         span = (ticks[-1] - ticks[0]) / args.rate
         assert round(span * args.fps) == n - 1, f"{name}: {n} samples over {span} s"
         total += n
+        for camera, (width, height) in IMAGES.items():
+            images = demo["obs"][camera + "_image"]
+            shape = (n, height, width, 3)
+            assert images.shape == shape and images.dtype == np.uint8, f"{name}/obs/{camera}_image: {images.shape} {images.dtype}, expected {shape} uint8"
+            assert images.compression == "gzip" and images.chunks == (1, height, width, 3), f"{name}/obs/{camera}_image: {images.compression} {images.chunks}"
+            assert np.array_equal(demo["image_timestamps"][camera][()], t), f"{name}: {camera}'s stamps are not the samples'"
         rows = 0 if args.no_control else check_control(name, demo, n)
         assert args.no_control or "control" in demo, f"{name}: no control stream"
         print(f"{name}: {n} samples, t {t[0]:.3f}..{t[-1]:.3f} s, obs {len(OBS)} keys, actions {actions.shape}, control {rows} rows")
