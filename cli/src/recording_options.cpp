@@ -29,7 +29,16 @@ void addRecordingOptions(CLI::App& command, session::RecordingOptions& options,
       ->needs(directory);
   CLI::Option* camera = addCameraOption(command, options);
   if (camera_needs_directory) camera->needs(directory);
+  addImageSizeOption(command, options)->needs(directory);
   for (CLI::Option* wire : addWireCameraOptions(command, options)) wire->needs(directory);
+}
+
+CLI::Option* addImageSizeOption(CLI::App& command, session::RecordingOptions& options) {
+  return command
+      .add_option("--image-size", options.image_size,
+                  "Store every camera's frames at this size (the policy's input), resampled by "
+                  "area averaging from the rendered size; default: as rendered")
+      ->type_name("WIDTHxHEIGHT");
 }
 
 std::vector<CLI::Option*> addWireCameraOptions(CLI::App& command,
@@ -70,6 +79,9 @@ void printRecordingSummary(const json& r) {
   fmt::print("             samples {} written of {} expected at {} fps, {} lost\n",
              r["samples_written"].get<std::uint64_t>(), r["samples_expected"].get<std::uint64_t>(),
              r["fps"].get<double>(), r["samples_lost"].get<std::uint64_t>());
+  fmt::print("             control rows {} written (every tick of the demos), {} lost\n",
+             r["control_rows_written"].get<std::uint64_t>(),
+             r["control_rows_lost"].get<std::uint64_t>());
   if (!r["wire_cameras"].is_array()) return;
   for (const json& c : r["wire_cameras"])
     fmt::print(

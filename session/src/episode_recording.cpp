@@ -14,8 +14,10 @@
 
 #include "crisp/presets/presets.hpp"
 #include "crisp/record/command_line_reader.hpp"
+#include "crisp/record/control_stream.hpp"
 #include "crisp/record/episode_recorder.hpp"
 #include "crisp/record/keyboard_reader.hpp"
+#include "crisp/record/resized_frames.hpp"
 #include "crisp/session/simulated_cameras.hpp"
 #include "crisp/session/spec_error.hpp"
 #ifdef CRISP_WITH_DDS
@@ -30,6 +32,8 @@ using nlohmann::json;
 
 // The sample ring holds this many samples: over two minutes at 30 fps while a save writes.
 constexpr std::size_t kSampleCapacity = 1u << 12;
+// The control ring: 8 s of ticks at 1 kHz; its own thread drains it every 2 ms.
+constexpr std::size_t kControlCapacity = 1u << 13;
 
 // The controller parameters as JSON, from the preset YAML that reads back exactly.
 json yamlToJson(const YAML::Node& node) {
@@ -93,18 +97,23 @@ std::string envArgs(const RecordingMetadata& m, double fps, const record::Episod
   return json{{"env_name", "crisp/" + m.robot}, {"type", "crisp"}, {"env_kwargs", kwargs}}.dump();
 }
 
-// The recorded cameras, with the samples of saved episodes marked stale (wire cameras).
-json cameraNames(const record::FrameSource* cameras, const std::vector<std::uint64_t>& stale) {
+// The recorded cameras: each one's stored size, the size it was rendered (or received) at when
+// --image-size resamples, and the samples of saved episodes marked stale (wire cameras).
+json cameraNames(const record::FrameSource* source, const record::FrameSource* stored,
+                 const std::vector<std::uint64_t>& stale) {
   json names = json::array();
-  if (cameras != nullptr)
-    for (std::size_t i = 0; i < cameras->streams().size(); ++i) {
-      const record::ImageStream& s = cameras->streams()[i];
-      names.push_back({{"name", s.name},
-                       {"width", s.width},
-                       {"height", s.height},
-                       {"source", s.source},
-                       {"stale_samples", i < stale.size() ? stale[i] : 0}});
-    }
+  if (source == nullptr || stored == nullptr) return names;
+  for (std::size_t i = 0; i < source->streams().size(); ++i) {
+    const record::ImageStream& rendered = source->streams()[i];
+    const record::ImageStream& s = stored->streams()[i];
+    names.push_back({{"name", s.name},
+                     {"width", s.width},
+                     {"height", s.height},
+                     {"rendered_width", rendered.width},
+                     {"rendered_height", rendered.height},
+                     {"source", rendered.source},
+                     {"stale_samples", i < stale.size() ? stale[i] : 0}});
+  }
   return names;
 }
 
@@ -142,6 +151,7 @@ void configureRecording(const RecordingOptions& options, loop::LoopConfig& confi
                     config.rate_hz, options.fps));
   config.sample_fps = options.fps;
   config.sample_capacity = kSampleCapacity;
+  config.control_capacity = kControlCapacity;
 }
 
 struct EpisodeRecording::Parts {
@@ -153,9 +163,12 @@ struct EpisodeRecording::Parts {
 #ifdef CRISP_WITH_DDS
   std::unique_ptr<WireCameras> wire;  // --wire-camera: before the recorder, which reads them
 #endif
-  record::FrameSource* frames = nullptr;  // the one of them in use
+  record::FrameSource* frames = nullptr;           // the one of them in use
+  std::unique_ptr<record::ResizedFrames> resized;  // --image-size: the frames resampled
+  std::unique_ptr<record::ControlStream> control;  // before the recorder, which stops it
   std::unique_ptr<record::EpisodeRecorder> recorder;
-  std::atomic<bool> quit{false};  // set on the recorder thread
+  const record::FrameSource* recorder_frames = nullptr;  // what the episodes store
+  std::atomic<bool> quit{false};                         // set on the recorder thread
   std::optional<json> summary;
 };
 
@@ -221,8 +234,15 @@ std::unique_ptr<EpisodeRecording> EpisodeRecording::open(const RecordingOptions&
       throw SpecError(
           fmt::format("--max-image-delay: expected seconds > 0, got {}", options.max_image_delay));
   }
-  if (loop.sampleRing() == nullptr)
-    throw std::logic_error("--record-episodes: the loop has no sample ring");
+  int stored_width = 0, stored_height = 0;
+  if (!options.image_size.empty()) {
+    if (!parseImageSize(options.image_size, stored_width, stored_height))
+      throw SpecError("--image-size " + options.image_size +
+                      ": expected WIDTHxHEIGHT with sides of 1 to 4096 pixels (e.g. 224x224)");
+    if (cameras.empty()) throw SpecError("--image-size needs --camera NAME (the frames it sizes)");
+  }
+  if (loop.sampleRing() == nullptr || loop.controlRing() == nullptr)
+    throw std::logic_error("--record-episodes: the loop has no sample or control ring");
 
   auto parts = std::make_unique<Parts>();
   if (!options.commands.empty()) {
@@ -249,8 +269,16 @@ std::unique_ptr<EpisodeRecording> EpisodeRecording::open(const RecordingOptions&
     parts->frames = parts->wire.get();
   }
 #endif
+  if (parts->cameras && stored_width > 0)
+    parts->resized =
+        std::make_unique<record::ResizedFrames>(*parts->cameras, stored_width, stored_height);
+  record::FrameSource* frames = parts->resized
+                                    ? static_cast<record::FrameSource*>(parts->resized.get())
+                                    : parts->frames;
   record::EpisodeLayout layout = episodeLayout(metadata, loop);
-  if (parts->frames != nullptr) layout.images = parts->frames->streams();
+  if (frames != nullptr) layout.images = frames->streams();
+  layout.control = true;
+  parts->control = std::make_unique<record::ControlStream>(*loop.controlRing());
   parts->file =
       std::make_unique<record::EpisodeFile>(episodeFilePath(options.directory, metadata.robot),
                                             envArgs(metadata, options.fps, layout), layout);
@@ -259,7 +287,9 @@ std::unique_ptr<EpisodeRecording> EpisodeRecording::open(const RecordingOptions&
   config.fps = options.fps;
   config.episode_length_s = options.episode_length;
   config.episodes = options.episodes;
-  config.frames = parts->frames;
+  config.frames = frames;
+  parts->recorder_frames = frames;
+  config.control = parts->control.get();
   Parts* raw = parts.get();
   parts->recorder = std::make_unique<record::EpisodeRecorder>(config, *parts->file,
                                                               *loop.sampleRing(), parts->commands,
@@ -313,15 +343,17 @@ json EpisodeRecording::finish() {
                  {"samples_expected", s.samples_expected},
                  {"samples_written", s.samples_written},
                  {"samples_lost", s.samples_lost},
-                 {"cameras", cameraNames(parts_->frames, s.stale_samples)},
+                 {"cameras", cameraNames(parts_->frames, parts_->recorder_frames, s.stale_samples)},
                  {"wire_cameras", wire},
                  {"stale_cameras", stale_cameras},
                  {"frames_failed", s.frames_failed},
+                 {"control_rows_written", s.control_rows_written},
+                 {"control_rows_lost", s.control_rows_lost},
                  {"demos", demos},
                  {"quit", parts_->quit.load()},
                  {"file_error", s.file_error.empty() ? json(nullptr) : json(s.file_error)}};
   failed_ = !s.episodes_lost.empty() || s.samples_lost > 0 || !s.file_error.empty() ||
-            s.frames_failed > 0;
+            s.frames_failed > 0 || s.control_rows_lost > 0;
   parts_->summary = result;
   return result;
 }

@@ -17,6 +17,7 @@
 #include "crisp/loop/spsc_ring.hpp"
 #include "crisp/loop/tick_record.hpp"
 #include "crisp/record/command_queue.hpp"
+#include "crisp/record/control_stream.hpp"
 #include "crisp/record/episode_file.hpp"
 #include "crisp/record/frame_source.hpp"
 
@@ -31,6 +32,9 @@ struct RecorderConfig {
   bool announce = true;  // one line on stderr per start, save, discard
   // The images of each sample (the file's layout has its streams); null: none.
   FrameSource* frames = nullptr;
+  // The loop's every tick, stored with each demo (the file's layout has control); null: none.
+  // Started and stopped with the recorder.
+  ControlStream* control = nullptr;
 };
 
 struct LostEpisode {
@@ -55,6 +59,8 @@ struct RecordingSummary {
   std::uint64_t frames_failed = 0;  // samples whose images could not be captured (left black)
   // Per image stream (the file layout's order): samples in saved episodes marked stale.
   std::vector<std::uint64_t> stale_samples;
+  std::uint64_t control_rows_written = 0;  // in saved demos
+  std::uint64_t control_rows_lost = 0;     // gaps in the control stream's ticks, in the whole run
 };
 
 class EpisodeRecorder {
@@ -102,7 +108,8 @@ class EpisodeRecorder {
   std::vector<std::uint8_t*> frame_pointers_;
   std::vector<FrameInfo> frame_infos_;
   void clearEpisode();
-  std::uint64_t auto_length_ = 0;  // samples per automatic episode
+  std::vector<loop::TickRecord> control_rows_;  // a demo's, while it is written
+  std::uint64_t auto_length_ = 0;               // samples per automatic episode
   RecordingSummary summary_;
 
   std::atomic<bool> stop_{false};

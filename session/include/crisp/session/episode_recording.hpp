@@ -34,6 +34,9 @@ struct RecordingOptions {
   // Where wire cameras are subscribed: the run's --domain, --namespace and --dds-interface
   // (given with or without --dds).
   dds::DdsConfig wire_network;
+  // --image-size WIDTHxHEIGHT: every camera's frames stored at this size (resampled by area
+  // averaging on the recorder thread); empty: as rendered.
+  std::string image_size;
 };
 
 // Before the loop is made: its sample ring at --fps.
