@@ -297,6 +297,14 @@ bool WireCameras::capture(const loop::TickRecord& sample, std::uint8_t* const* i
                      "crisp: recording: camera {} is stale at t = {:.3f} s: its newest frame is "
                      "{:.3f} s old (--max-image-delay {} s)\n",
                      c.choice.name, sample.t, 1e-9 * static_cast<double>(age_ns), s.max_delay_s);
+        else if (stale && sample_ns && !c.held.empty())
+          // Frames there, all stamped after the sample: the driver's clock runs ahead.
+          fmt::print(stderr,
+                     "crisp: recording: camera {} is stale at t = {:.3f} s: its frames are "
+                     "stamped after the sample (the oldest kept by {:.3f} s); is the clock of "
+                     "the computer that stamps them ahead of this one's (NTP, PTP)?\n",
+                     c.choice.name, sample.t,
+                     1e-9 * static_cast<double>(c.held.front().stamp_ns - *sample_ns));
         else if (stale)
           fmt::print(stderr,
                      "crisp: recording: camera {} is stale at t = {:.3f} s: no frame from {} "

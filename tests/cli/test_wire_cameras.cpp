@@ -231,9 +231,10 @@ std::vector<std::uint8_t> framePixels(int width, int height, int i, int camera) 
   return rgb;
 }
 
-// Two drivers: "wrist" sends sensor_msgs/Image in bgr8 (32x24) at 30 Hz all along; "front"
+// Three drivers: "wrist" sends sensor_msgs/Image in bgr8 (32x24) at 30 Hz all along; "front"
 // sends PNG CompressedImages (40x30) at 30 Hz and stops 1 s after the robot's first
-// joint_states. Each frame's stamp is kept by its number.
+// joint_states; "ahead" sends wrist's images stamped 9 s in the future. Each frame's stamp is
+// kept by its number.
 class Drivers {
  public:
   explicit Drivers(const DdsConfig& config) : participant_(config) {
@@ -242,6 +243,8 @@ class Drivers {
                     root + "wrist/color/image_rect_raw");
     front_ = writer(participant_, &sensor_msgs_msg_dds__CompressedImage__desc,
                     root + "front/color/image_rect_raw/compressed");
+    ahead_ = writer(participant_, &sensor_msgs_msg_dds__Image__desc,
+                    root + "ahead/color/image_rect_raw");
     joints_ = reader(participant_, &sensor_msgs_msg_dds__JointState__desc,
                      "rt/" + config.ns + "/joint_states", true);
     thread_ = std::thread([this] { run(); });
@@ -281,6 +284,10 @@ class Drivers {
       image.data._length = image.data._maximum = static_cast<std::uint32_t>(wrist.size());
       image.data._buffer = wrist.data();
       dds_write(wrist_, &image);
+      // "ahead": a driver whose clock runs 9 s ahead of this computer's (within the 10 s a
+      // stamp may be off before it counts as no clock at all).
+      image.header.stamp.sec += 9;
+      dds_write(ahead_, &image);
       takeAll(joints_, [&](const void*) {
         if (!robot_seen) robot_seen = Clock::now();
       });
@@ -306,7 +313,7 @@ class Drivers {
   }
 
   Participant participant_;
-  dds_entity_t wrist_ = 0, front_ = 0, joints_ = 0;
+  dds_entity_t wrist_ = 0, front_ = 0, ahead_ = 0, joints_ = 0;
   std::mutex mutex_;
   std::map<int, std::int64_t> stamps_[2];
   std::optional<std::int64_t> front_stopped_;
@@ -374,6 +381,8 @@ TEST(WireCameras, RecordTakesTheNewestFrameNotNewerThanEachSampleAndMarksAStoppe
                             "wrist",
                             "--wire-camera",
                             "front:40x30",
+                            "--wire-camera",
+                            "ahead",
                             "--max-image-delay",
                             "0.3",
                             "--json",
@@ -462,15 +471,28 @@ TEST(WireCameras, RecordTakesTheNewestFrameNotNewerThanEachSampleAndMarksAStoppe
     }
   }
   if (!CRISP_THREAD_SANITIZER) {
-    EXPECT_EQ(recording["stale_cameras"], json::array({"front"}));
+    EXPECT_EQ(recording["stale_cameras"], json::array({"front", "ahead"}));
   }
-  ASSERT_EQ(recording["wire_cameras"].size(), 2u);
   EXPECT_GT(recording["wire_cameras"][1]["samples_stale"].get<int>(), 0);
   if (!CRISP_THREAD_SANITIZER) {
     EXPECT_EQ(recording["wire_cameras"][0]["samples_stale"].get<int>(), 0);
   }
   EXPECT_EQ(recording["cameras"][1]["stale_samples"], episode["front"]["stale_attribute"]);
   EXPECT_THAT(errors, HasSubstr("camera front is stale at t = "));
+  // Frames from a clock 9 s ahead are not "not newer" than a sample until 9 s after the
+  // driver began (after this 3 s episode, unless starting up took over 6 s): none is taken,
+  // every sample is stale, and stderr says why.
+  ASSERT_EQ(recording["wire_cameras"].size(), 3u);
+  const json& ahead = recording["wire_cameras"][2];
+  EXPECT_GT(ahead["frames_received"].get<int>(), 0);
+  EXPECT_GT(ahead["samples_without_frame"].get<int>(), 0);
+  if (!CRISP_THREAD_SANITIZER) {
+    EXPECT_EQ(ahead["samples_without_frame"], ahead["samples_captured"]);
+    EXPECT_EQ(ahead["samples_stale"], ahead["samples_captured"]);
+    EXPECT_EQ(recording["cameras"][2]["stale_samples"], n);
+  }
+  EXPECT_THAT(errors, HasSubstr("camera ahead is stale at t = 0.000 s: its frames are stamped "
+                                "after the sample (the oldest kept by "));
 }
 
 TEST(WireCameras, BadChoicesAreBadUsageNamingTheOption) {
