@@ -68,7 +68,10 @@ void resampleArea(const std::uint8_t* source, int source_width, const AreaTaps& 
 ResizedFrames::ResizedFrames(FrameSource& source, int width, int height) : source_(source) {
   std::size_t scratch = 0;
   for (const ImageStream& s : source.streams()) {
-    streams_.push_back({s.name, width, height});
+    ImageStream stored = s;  // its name, source and stale marks
+    stored.width = width;
+    stored.height = height;
+    streams_.push_back(stored);
     rendered_.emplace_back(s.bytes());
     columns_.push_back(areaTaps(s.width, width));
     rows_.push_back(areaTaps(s.height, height));
@@ -78,8 +81,9 @@ ResizedFrames::ResizedFrames(FrameSource& source, int width, int height) : sourc
   scratch_.reserve(scratch);
 }
 
-bool ResizedFrames::capture(const loop::TickRecord& sample, std::uint8_t* const* images) noexcept {
-  if (!source_.capture(sample, rendered_pointers_.data())) return false;
+bool ResizedFrames::capture(const loop::TickRecord& sample, std::uint8_t* const* images,
+                            FrameInfo* frames) noexcept {
+  if (!source_.capture(sample, rendered_pointers_.data(), frames)) return false;
   const std::vector<ImageStream>& sources = source_.streams();
   for (std::size_t i = 0; i < streams_.size(); ++i) {
     scratch_.resize(static_cast<std::size_t>(sources[i].height) * streams_[i].width *

@@ -17,7 +17,9 @@ class PatternFrames : public FrameSource {
  public:
   PatternFrames(int width, int height) : streams_{{"pattern", width, height}} {}
   const std::vector<ImageStream>& streams() const override { return streams_; }
-  bool capture(const loop::TickRecord& sample, std::uint8_t* const* images) noexcept override {
+  bool capture(const loop::TickRecord& sample, std::uint8_t* const* images,
+               FrameInfo* frames) noexcept override {
+    frames[0] = {sample.t, false};
     const ImageStream& s = streams_[0];
     for (int y = 0; y < s.height; ++y)
       for (int x = 0; x < s.width; ++x) {
@@ -44,7 +46,8 @@ TEST(ResizedFrames, AnIntegerShrinkIsTheMeanOfEachBlock) {
   std::vector<std::uint8_t> stored(resized.streams()[0].bytes());
   std::uint8_t* images[] = {stored.data()};
   loop::TickRecord sample;
-  ASSERT_TRUE(resized.capture(sample, images));
+  FrameInfo frame;
+  ASSERT_TRUE(resized.capture(sample, images, &frame));
   for (int y = 0; y < 24; ++y)
     for (int x = 0; x < 32; ++x) {
       // The 3 x 3 block's mean: red 3x + 1, green 3y + 1, blue 3x + 3y + 2.
@@ -99,12 +102,13 @@ TEST(ResizedFrames, ACaptureAllocatesNothingAndAFailedOneIsPassedOn) {
   sample.tick = 5;
   const long before = crisp::test::countedAllocations();
   crisp::test::beginCountingOnThisThread();
-  const bool captured = resized.capture(sample, images);
+  FrameInfo frame;
+  const bool captured = resized.capture(sample, images, &frame);
   crisp::test::endCountingOnThisThread();
   EXPECT_TRUE(captured);
   EXPECT_EQ(crisp::test::countedAllocations() - before, 0);
   source.fail = true;
-  EXPECT_FALSE(resized.capture(sample, images));
+  EXPECT_FALSE(resized.capture(sample, images, &frame));
 }
 
 }  // namespace

@@ -29,7 +29,9 @@ class ResizedFrames : public FrameSource {
   ResizedFrames(FrameSource& source, int width, int height);
 
   const std::vector<ImageStream>& streams() const override { return streams_; }
-  bool capture(const loop::TickRecord& sample, std::uint8_t* const* images) noexcept override;
+  bool capture(const loop::TickRecord& sample, std::uint8_t* const* images,
+               FrameInfo* frames) noexcept override;
+  void pass(const loop::TickRecord& sample) noexcept override { source_.pass(sample); }
   void release() noexcept override { source_.release(); }
 
  private:
