@@ -12,7 +12,7 @@ its cameras= renders the simulator's), CartesianEnv and JointEnv (envs.py), Box,
 spaces in numpy alone (spaces.py).
 """
 
-from . import rotations, spaces
+from . import camera, rotations, spaces
 from .camera import Camera, CameraNotReadyError
 from .envs import CartesianEnv, JointEnv
 from .gripper import GRASP_STATES, Gripper, GripperNotReadyError

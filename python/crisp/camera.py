@@ -104,6 +104,41 @@ def camera_specs(cameras):
     return [str(c) for c in cameras]
 
 
-def image_space(camera, spaces):
-    """Box(0, 255, (H, W, 3), uint8) for a camera's images."""
-    return spaces.Box(0, 255, shape=camera.shape, dtype=np.uint8)
+def _area_weights(source, stored):
+    """(stored, source) weights: row o the share of each source pixel in stored pixel o (the
+    mean of the source pixels it covers, partly covered ones by their share; enlarging takes
+    the pixel it lies in), as crisp record --image-size resamples."""
+    weights = np.zeros((stored, source), dtype=np.float32)
+    scale = source / stored
+    for o in range(stored):
+        start, end = o * scale, (o + 1) * scale
+        for i in range(int(np.floor(start)), min(source, int(np.ceil(end)))):
+            weights[o, i] = max(0.0, min(i + 1, end) - max(i, start))
+        if not weights[o].any():
+            weights[o, min(source - 1, int(start))] = 1.0
+        weights[o] /= weights[o].sum()
+    return weights
+
+
+class AreaResize:
+    """Resamples (H, W, 3) uint8 images to size (width, height) by area averaging."""
+
+    def __init__(self, source_resolution, size):
+        self.size = (int(size[0]), int(size[1]))
+        if min(self.size) < 1:
+            raise ValueError(f"image_size must be (width, height) of at least 1 pixel, "
+                             f"got {size!r}")
+        self._columns = _area_weights(int(source_resolution[0]), self.size[0])
+        self._rows = _area_weights(int(source_resolution[1]), self.size[1])
+
+    def __call__(self, image):
+        height, width = image.shape[:2]
+        rows = self._rows @ image.reshape(height, width * 3).astype(np.float32)
+        rows = rows.reshape(self.size[1], width, 3)
+        out = np.tensordot(self._columns, rows, axes=([1], [1])).transpose(1, 0, 2)
+        return np.clip(np.rint(out), 0, 255).astype(np.uint8)
+
+
+def image_space(shape, spaces):
+    """Box(0, 255, shape (H, W, 3), uint8) for a camera's images."""
+    return spaces.Box(0, 255, shape=tuple(shape), dtype=np.uint8)

@@ -10,7 +10,8 @@ gripper_grasp (the verdict's code in crisp.GRASP_STATES: 0 none, 1 moving, 2 rea
 3 held, 4 lost). With cameras=[...] (names of robot.cameras, or crisp.Camera objects; a
 crisp.SimRobot(cameras=...) gives its robot those), also images: {name: the camera's newest
 image}, each in Box(0, 255, (H, W, 3), uint8), and env.image_timestamps {name: the robot's
-time of the state it shows}.
+time of the state it shows}. image_size=(width, height): every image resampled to the
+policy's size by area averaging (as crisp record --image-size), whatever the camera gives.
 
 Actions: the arm's, and with a gripper one more value, last, whose meaning gripper_mode
 says (as crisp_gym's gripper modes): "absolute" (the target value, 0 closed to 1 open),
@@ -25,7 +26,7 @@ import time
 import numpy as np
 
 from . import rotations
-from .camera import Camera, image_space
+from .camera import AreaResize, Camera, image_space
 from ._checks import positive, vector
 from .gripper import GRASP_STATES
 from .robot import Pose
@@ -79,7 +80,7 @@ GRIPPER_MODES = ("absolute", "binary", "delta")
 class _RobotEnv(_EnvBase):
     def __init__(self, robot, *, control_frequency=30.0, max_episode_steps=300, reward_fn=None,
                  termination_fn=None, reset_noise=0.0, ready_timeout=10.0, gripper_mode=None,
-                 gripper_threshold=0.5, gripper_max_delta=0.1, cameras=None):
+                 gripper_threshold=0.5, gripper_max_delta=0.1, cameras=None, image_size=None):
         self.robot = robot
         self.control_frequency = positive(control_frequency, "control_frequency")
         if max_episode_steps is not None and int(max_episode_steps) < 1:
@@ -93,7 +94,7 @@ class _RobotEnv(_EnvBase):
         self.robot.wait_until_ready(ready_timeout)
         self.nq = len(robot.joint_values)
         self._setup_gripper(gripper_mode, gripper_threshold, gripper_max_delta, ready_timeout)
-        self._setup_cameras(cameras, ready_timeout)
+        self._setup_cameras(cameras, image_size, ready_timeout)
         self._steps = 0
         self._next_step_time = None
         self._started = False
@@ -120,9 +121,9 @@ class _RobotEnv(_EnvBase):
         if self.gripper is not None:
             self.gripper.wait_until_ready(ready_timeout)
 
-    def _setup_cameras(self, cameras, ready_timeout):
+    def _setup_cameras(self, cameras, image_size, ready_timeout):
         """self.cameras {name: Camera}: the cameras= given, names looked up in robot.cameras;
-        each waited for until it has an image."""
+        each waited for until it has an image; with image_size, its resampler."""
         available = getattr(self.robot, "cameras", None) or {}
         chosen = {}
         for camera in ([] if cameras is None else [cameras] if isinstance(cameras, str)
@@ -137,8 +138,17 @@ class _RobotEnv(_EnvBase):
             chosen[camera.name] = camera
         self.cameras = chosen
         self.image_timestamps = {}
+        if image_size is not None and not chosen:
+            raise ValueError("image_size needs cameras=[...] (the images it sizes)")
+        self._resize = {name: AreaResize(camera.resolution, image_size)
+                        for name, camera in chosen.items()} if image_size is not None else {}
         for camera in chosen.values():
             camera.wait_until_ready(ready_timeout)
+
+    def _image_shape(self, name):
+        """(H, W, 3) of camera name's observed images: image_size's, else the camera's."""
+        resize = self._resize.get(name)
+        return (resize.size[1], resize.size[0], 3) if resize else self.cameras[name].shape
 
     def _finish_spaces(self, arm_space, target_space, arm_names):
         """action_space (the arm's, and the gripper's value last), observation_space and
@@ -192,7 +202,7 @@ class _RobotEnv(_EnvBase):
             observations["gripper_grasp"] = spaces.Discrete(len(GRASP_STATES))
         if self.cameras:
             observations["images"] = spaces.Dict(
-                {name: image_space(camera, spaces) for name, camera in self.cameras.items()})
+                {name: image_space(self._image_shape(name), spaces) for name in self.cameras})
         return spaces.Dict(observations)
 
     def _observation(self):
@@ -213,7 +223,8 @@ class _RobotEnv(_EnvBase):
             observation["images"] = {}
             for name, camera in self.cameras.items():
                 image, stamp, _ = camera.latest()
-                observation["images"][name] = image
+                resize = self._resize.get(name)
+                observation["images"][name] = resize(image) if resize else image
                 self.image_timestamps[name] = stamp
         return observation
 

@@ -101,6 +101,27 @@ class Cameras(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, "expected NAME or NAME:WIDTHxHEIGHT"):
             crisp.SimRobot("fr3", cameras=["wrist:64by48"], quiet=True)
 
+    def test_image_size_resamples_every_image_to_the_policys_size(self):
+        env = crisp.CartesianEnv(self.robot, cameras=["front", "wrist"], image_size=(32, 24))
+        for name in ("front", "wrist"):
+            self.assertEqual(env.observation_space["images"][name].shape, (24, 32, 3))
+        observation, _ = env.reset()
+        self.assertTrue(env.observation_space.contains(observation))
+        self.assertEqual(observation["images"]["wrist"].shape, (24, 32, 3))
+        # Area averaging: an integer shrink is the mean of each block (the front camera's 80x60
+        # to 40x30 is 2 x 2 blocks), a flat image stays flat, enlarging repeats pixels.
+        image = self.robot.cameras["front"].current_image
+        halves = crisp.camera.AreaResize((80, 60), (40, 30))(image).astype(float)
+        means = image.astype(float).reshape(30, 2, 40, 2, 3).mean(axis=(1, 3))
+        self.assertLessEqual(np.abs(halves - means).max(), 0.5 + 1e-4)
+        flat = np.full((60, 80, 3), 77, dtype=np.uint8)
+        self.assertTrue(np.all(crisp.camera.AreaResize((80, 60), (224, 224))(flat) == 77))
+        small = np.arange(12, dtype=np.uint8).reshape(2, 2, 3)
+        twice = crisp.camera.AreaResize((2, 2), (4, 4))(small)
+        self.assertTrue(np.array_equal(twice, small.repeat(2, axis=0).repeat(2, axis=1)))
+        with self.assertRaisesRegex(ValueError, r"image_size needs cameras="):
+            crisp.CartesianEnv(self.robot, image_size=(32, 24))
+
     def test_without_cameras_there_is_no_images_key(self):
         env = crisp.CartesianEnv(self.robot)
         self.assertNotIn("images", env.observation_space.keys())
