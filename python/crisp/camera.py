@@ -3,8 +3,9 @@ frame, (height, width, 3) uint8 RGB, rows from the top), timestamp (the robot's 
 state it shows, s) and wait_until_ready().
 
 A crisp.SimRobot made with cameras=... renders its simulator's cameras (sim.cameras, and
-robot.cameras of sim.connect()), each at its frame rate from the loop's newest state, off
-the 1 kHz thread. The environments take them by name (CartesianEnv(robot, cameras=["wrist"])).
+robot.cameras of sim.connect()) from the loop's newest state, off the 1 kHz thread, when
+read: a frame stands for 1/fps of the robot's time, as a camera at that rate would deliver,
+and nothing is rendered that nobody reads. The environments take them by name (CartesianEnv(robot, cameras=["wrist"])).
 """
 
 import time
@@ -20,7 +21,8 @@ class Camera:
     """One camera's stream: the newest image and when it was taken.
 
     read() gives None before the first frame, else (image, timestamp, frame count); a
-    SimRobot's cameras read its renderer. name, resolution ((width, height)) and fps describe
+    SimRobot's cameras read its renderer (which renders on the reading thread, taking a few
+    milliseconds, when the newest frame is 1/fps old). name, resolution ((width, height)) and fps describe
     the stream.
     """
 

@@ -44,9 +44,9 @@ class SimRobot:
 
     cameras: the simulator's cameras to render (the robot preset's, as `crisp info` lists
     them): names, "NAME:WIDTHxHEIGHT" strings or a dict {name: (width, height) or None for
-    the preset's size}, e.g. cameras=["wrist", "front:224x224"]. Each is rendered at its
-    preset fps from the loop's newest state (off the 1 kHz thread) and read as a
-    crisp.Camera: sim.cameras[name], and robot.cameras of sim.connect(). An unknown camera is
+    the preset's size}, e.g. cameras=["wrist", "front:224x224"]. Each is rendered from the
+    loop's newest state (off the 1 kHz thread) when read, at most at its preset fps, and
+    read as a crisp.Camera: sim.cameras[name], and robot.cameras of sim.connect(). An unknown camera is
     a ValueError naming those the robot has.
     """
 

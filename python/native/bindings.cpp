@@ -525,7 +525,7 @@ PYBIND11_MODULE(_crisp, m) {
           "cameras",
           [](const SimRobot& s) {
             py::list cameras;
-            if (const SimCameraFeed* feed = s.cameraFeed())
+            if (SimCameraFeed* feed = s.cameraFeed())
               for (const session::CameraDescription& c : feed->cameras())
                 cameras.append(py::dict(py::arg("name") = c.name, py::arg("width") = c.width,
                                         py::arg("height") = c.height, py::arg("fps") = c.fps));
@@ -534,7 +534,7 @@ PYBIND11_MODULE(_crisp, m) {
       .def(
           "camera_frame",
           [](const SimRobot& s, std::size_t camera) -> py::object {
-            const SimCameraFeed* feed = s.cameraFeed();
+            SimCameraFeed* feed = s.cameraFeed();
             if (feed == nullptr || camera >= feed->cameras().size())
               throw py::index_error("no camera " + std::to_string(camera));
             CameraFrame frame;
@@ -549,7 +549,7 @@ PYBIND11_MODULE(_crisp, m) {
           },
           py::arg("camera"),
           "(image (H, W, 3) uint8, loop time of the state shown, frame count), or None before "
-          "the camera's first frame");
+          "the loop's first tick; renders when the newest frame is 1/fps old");
 
   m.def(
       "robot_info",

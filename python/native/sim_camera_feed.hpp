@@ -1,13 +1,12 @@
 #pragma once
-// The simulator's cameras for a Python client, as a camera driver delivers them: each camera
-// rendered at its frame rate (in loop time) from the loop's newest state, on a thread of its own
-// (crisp-camera, nice 10, never the loop's), and its newest frame kept with the loop time of the
-// state it shows (the stamp a real camera's message carries).
-#include <atomic>
+// The simulator's cameras for a Python client, as a camera driver at the camera's frame rate
+// gives them: the newest frame, and the loop time of the state it shows (the stamp a real
+// camera's message carries). Rendered when read and only then, from the loop's newest state,
+// on the reader's thread (never the loop's): a frame stands for 1/fps of loop time, and a read
+// after that renders the next one, so nothing is rendered that nobody reads.
 #include <cstdint>
 #include <memory>
 #include <mutex>
-#include <thread>
 #include <vector>
 
 #include "crisp/loop/control_loop.hpp"
@@ -28,26 +27,21 @@ class SimCameraFeed {
   // context could be made. plant and loop must outlive the feed.
   SimCameraFeed(const sim::MujocoPlant& plant, const loop::ControlLoop& loop,
                 std::vector<session::CameraDescription> cameras);
-  ~SimCameraFeed();  // stops
-  SimCameraFeed(const SimCameraFeed&) = delete;
-  SimCameraFeed& operator=(const SimCameraFeed&) = delete;
 
-  void start();
-  void stop();
   const std::vector<session::CameraDescription>& cameras() const noexcept { return cameras_; }
-  // Camera i's newest frame; false before its first.
-  bool latest(std::size_t camera, CameraFrame& out) const;
+  // Camera i's newest frame: the one rendered last while it is less than 1/fps older than the
+  // loop's newest state, else one rendered now. False before the loop's first tick, or when
+  // the GL context cannot be had on this thread.
+  bool latest(std::size_t camera, CameraFrame& out);
 
  private:
-  void run();
-
   const loop::ControlLoop& loop_;
   std::vector<session::CameraDescription> cameras_;
+  std::mutex mutex_;  // one reader renders at a time (the renderer, the frames)
   std::unique_ptr<sim::CameraRenderer> renderer_;
-  mutable std::mutex mutex_;  // latest_ (the render thread writes, readers copy)
   std::vector<CameraFrame> latest_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
+  std::vector<double> due_;  // loop time from which camera i's frame is stale
+  std::uint64_t posed_tick_ = ~std::uint64_t{0};
 };
 
 }  // namespace crisp::python

@@ -120,7 +120,7 @@ struct SimRobot::Impl {
   session::Rig rig;
   RobotInfo info;
   std::unique_ptr<session::RunSession> run;
-  std::unique_ptr<SimCameraFeed> cameras;  // after the run: stopped and gone before its loop
+  std::unique_ptr<SimCameraFeed> cameras;  // after the run: gone before its loop
   bool started = false;
   bool stopped = false;
 };
@@ -133,14 +133,12 @@ void SimRobot::start() {
   Impl& i = *impl_;
   if (i.started) return;
   i.run->start();
-  if (i.cameras) i.cameras->start();
   i.started = true;
 }
 
 void SimRobot::stop() {
   Impl& i = *impl_;
   if (!i.started || i.stopped) return;
-  if (i.cameras) i.cameras->stop();
   i.run->requestStop("stop");
   i.run->finish();
   i.stopped = true;
@@ -181,6 +179,6 @@ std::string SimRobot::summary() const {
 
 const RobotInfo& SimRobot::info() const { return impl_->info; }
 const SimRobotOptions& SimRobot::options() const { return impl_->options; }
-const SimCameraFeed* SimRobot::cameraFeed() const { return impl_->cameras.get(); }
+SimCameraFeed* SimRobot::cameraFeed() const { return impl_->cameras.get(); }
 
 }  // namespace crisp::python

@@ -22,8 +22,8 @@ struct SimRobotOptions {
   bool plant_friction = true;
   std::string data_dir;  // empty: crisp's usual search (CRISP_DATA_DIR, source tree, share/)
   bool report_to_stderr = true;
-  // The simulator's cameras to render (NAME or NAME:WIDTHxHEIGHT, as --camera), each at its
-  // preset fps, for SimRobot::cameraFeed().
+  // The simulator's cameras to render (NAME or NAME:WIDTHxHEIGHT, as --camera), each at most
+  // at its preset fps, for SimRobot::cameraFeed().
   std::vector<std::string> cameras;
 };
 
@@ -68,8 +68,8 @@ class SimRobot {
   std::string summary() const;  // JSON: ticks, faults (after stop()), DDS statistics
   const RobotInfo& info() const;
   const SimRobotOptions& options() const;
-  // The cameras of SimRobotOptions::cameras, rendering while the robot runs; null without.
-  const SimCameraFeed* cameraFeed() const;
+  // The cameras of SimRobotOptions::cameras (rendered when read); null without.
+  SimCameraFeed* cameraFeed() const;
 
  private:
   struct Impl;

@@ -8,6 +8,8 @@
 #if CRISP_RENDER_EGL
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
+
+#include <mutex>
 #elif CRISP_RENDER_OSMESA
 #include <GL/osmesa.h>
 
@@ -20,9 +22,31 @@ namespace crisp::sim {
 
 const char* offscreenGlKind() { return "EGL (Mesa surfaceless)"; }
 
+namespace {
+
+// The surfaceless display is one per process, shared by every context made on it: initialized
+// by the first and terminated after the last, or a renderer going away would take the contexts
+// of the others (a second simulator in the same process) with it.
+std::mutex display_mutex;
+int display_users = 0;
+
+}  // namespace
+
 struct OffscreenGl::Impl {
   EGLDisplay display = EGL_NO_DISPLAY;
   EGLContext context = EGL_NO_CONTEXT;
+  bool initialized = false;  // counted in display_users
+  // Also when the constructor throws after eglInitialize.
+  ~Impl() {
+    if (context != EGL_NO_CONTEXT) {
+      if (eglGetCurrentContext() == context)
+        eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+      eglDestroyContext(display, context);
+    }
+    if (!initialized) return;
+    std::lock_guard<std::mutex> lock(display_mutex);
+    if (--display_users == 0) eglTerminate(display);
+  }
 };
 
 namespace {
@@ -49,8 +73,13 @@ OffscreenGl::OffscreenGl() : impl_(std::make_unique<Impl>()) {
   impl_->display =
       get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
   if (impl_->display == EGL_NO_DISPLAY) eglFailure("eglGetPlatformDisplayEXT(surfaceless)");
-  EGLint major = 0, minor = 0;
-  if (eglInitialize(impl_->display, &major, &minor) != EGL_TRUE) eglFailure("eglInitialize");
+  {
+    std::lock_guard<std::mutex> lock(display_mutex);
+    EGLint major = 0, minor = 0;
+    if (eglInitialize(impl_->display, &major, &minor) != EGL_TRUE) eglFailure("eglInitialize");
+    ++display_users;
+    impl_->initialized = true;
+  }
   const EGLint attributes[] = {EGL_RED_SIZE,
                                8,
                                EGL_GREEN_SIZE,
@@ -78,13 +107,7 @@ OffscreenGl::OffscreenGl() : impl_(std::make_unique<Impl>()) {
   if (!makeCurrent()) eglFailure("eglMakeCurrent");
 }
 
-OffscreenGl::~OffscreenGl() {
-  if (impl_->context != EGL_NO_CONTEXT) {
-    release();
-    eglDestroyContext(impl_->display, impl_->context);
-  }
-  if (impl_->display != EGL_NO_DISPLAY) eglTerminate(impl_->display);
-}
+OffscreenGl::~OffscreenGl() = default;  // Impl lets the context and the display go
 
 bool OffscreenGl::makeCurrent() noexcept {
   if (eglGetCurrentContext() == impl_->context) return true;

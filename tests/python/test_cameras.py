@@ -1,5 +1,5 @@
 """The simulator's cameras in Python: crisp.SimRobot(cameras=...) renders them off the loop
-thread, robot.cameras reads them as crisp.Camera (newest image and its time), and the
+thread when read, robot.cameras reads them as crisp.Camera (newest image and its time), and the
 environments put them in observation["images"][name] as Box(0, 255, (H, W, 3), uint8).
 Asserted on what the pictures show and on the spaces, never on how fast the machine was."""
 
@@ -51,16 +51,24 @@ class Cameras(unittest.TestCase):
             self.assertLessEqual(stamp, self.sim.time + 1e-9)
             self.assertGreater(stamp, self.sim.time - 5.0 / camera.fps - 0.1)
 
-    def test_frames_come_at_the_cameras_rate_with_increasing_stamps(self):
+    def test_a_frame_is_never_older_than_a_period_and_reads_never_exceed_the_rate(self):
         camera = self.robot.cameras["front"].wait_until_ready(10.0)
+        period = 1.0 / camera.fps
         _, first_stamp, first_frame = camera.latest()
-        wait_for_sim_time(self.sim, first_stamp + 0.5)
-        _, stamp, frame = camera.wait_for_frame_after(first_stamp + 0.4, timeout=10.0)
-        self.assertGreater(stamp, first_stamp)
-        # Half a second of loop time at the preset's fps: about fps / 2 frames, never more.
+        stamps = []
+        deadline = time.monotonic() + 30.0
+        while self.sim.time < first_stamp + 0.5 and time.monotonic() < deadline:
+            before = self.sim.time
+            _, stamp, frame = camera.latest()
+            # The state shown is less than one period older than the robot's clock at the read.
+            self.assertGreater(stamp, before - period - 1e-9)
+            stamps.append(stamp)
+            time.sleep(0.002)
+        self.assertTrue(np.all(np.diff(stamps) >= 0), "stamps went back")
         frames = frame - first_frame
-        self.assertLessEqual(frames, camera.fps * (stamp - first_stamp) + 1)
+        # Read every 2 ms for half a second of loop time: about fps / 2 frames, never more.
         self.assertGreaterEqual(frames, 1)
+        self.assertLessEqual(frames, camera.fps * (stamps[-1] - first_stamp) + 1)
 
     def test_an_environment_observes_the_images_in_its_space_and_they_change_as_the_arm_moves(self):
         env = crisp.CartesianEnv(self.robot, cameras=["front", "wrist"], control_frequency=10.0,
@@ -121,6 +129,26 @@ class Cameras(unittest.TestCase):
         self.assertTrue(np.array_equal(twice, small.repeat(2, axis=0).repeat(2, axis=1)))
         with self.assertRaisesRegex(ValueError, r"image_size needs cameras="):
             crisp.CartesianEnv(self.robot, image_size=(32, 24))
+
+    def test_a_simulator_gone_leaves_the_cameras_of_another_rendering(self):
+        # Both render on this thread through the process's one EGL display: the first one's
+        # end must not end the second one's context.
+        first = crisp.SimRobot("fr3", cameras=["wrist:32x24"], quiet=True)
+        second = crisp.SimRobot("fr3", cameras=["wrist:32x24"], quiet=True)
+        first.cameras["wrist"].wait_until_ready(10.0)
+        first.stop()
+        del first
+        import gc
+        gc.collect()
+        camera = second.cameras["wrist"].wait_until_ready(10.0)
+        _, stamp, _ = camera.latest()
+        wait_for_sim_time(second, stamp + 0.2)
+        image, later, _ = camera.latest()
+        self.assertGreater(later, stamp, "no new frame after the first simulator went")
+        self.assertGreater(int(image.max()), 0)
+        second.stop()
+        # And this class's simulator still renders.
+        self.assertTrue(self.robot.cameras["front"].is_ready())
 
     def test_without_cameras_there_is_no_images_key(self):
         env = crisp.CartesianEnv(self.robot)
