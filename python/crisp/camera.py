@@ -3,8 +3,9 @@ frame, (height, width, 3) uint8 RGB, rows from the top), timestamp (the robot's 
 state it shows, s) and wait_until_ready().
 
 A crisp.SimRobot made with cameras=... renders its simulator's cameras (sim.cameras, and
-robot.cameras of sim.connect()), each at its frame rate from the loop's newest state, off
-the 1 kHz thread. The environments take them by name (CartesianEnv(robot, cameras=["wrist"])).
+robot.cameras of sim.connect()) from the loop's newest state, off the 1 kHz thread, when
+read: a frame stands for 1/fps of the robot's time, as a camera at that rate would deliver,
+and nothing is rendered that nobody reads. The environments take them by name (CartesianEnv(robot, cameras=["wrist"])).
 """
 
 import time
@@ -20,7 +21,8 @@ class Camera:
     """One camera's stream: the newest image and when it was taken.
 
     read() gives None before the first frame, else (image, timestamp, frame count); a
-    SimRobot's cameras read its renderer. name, resolution ((width, height)) and fps describe
+    SimRobot's cameras read its renderer (which renders on the reading thread, taking a few
+    milliseconds, when the newest frame is 1/fps old). name, resolution ((width, height)) and fps describe
     the stream.
     """
 
@@ -104,6 +106,41 @@ def camera_specs(cameras):
     return [str(c) for c in cameras]
 
 
-def image_space(camera, spaces):
-    """Box(0, 255, (H, W, 3), uint8) for a camera's images."""
-    return spaces.Box(0, 255, shape=camera.shape, dtype=np.uint8)
+def _area_weights(source, stored):
+    """(stored, source) weights: row o the share of each source pixel in stored pixel o (the
+    mean of the source pixels it covers, partly covered ones by their share; enlarging takes
+    the pixel it lies in), as crisp record --image-size resamples."""
+    weights = np.zeros((stored, source), dtype=np.float32)
+    scale = source / stored
+    for o in range(stored):
+        start, end = o * scale, (o + 1) * scale
+        for i in range(int(np.floor(start)), min(source, int(np.ceil(end)))):
+            weights[o, i] = max(0.0, min(i + 1, end) - max(i, start))
+        if not weights[o].any():
+            weights[o, min(source - 1, int(start))] = 1.0
+        weights[o] /= weights[o].sum()
+    return weights
+
+
+class AreaResize:
+    """Resamples (H, W, 3) uint8 images to size (width, height) by area averaging."""
+
+    def __init__(self, source_resolution, size):
+        self.size = (int(size[0]), int(size[1]))
+        if min(self.size) < 1:
+            raise ValueError(f"image_size must be (width, height) of at least 1 pixel, "
+                             f"got {size!r}")
+        self._columns = _area_weights(int(source_resolution[0]), self.size[0])
+        self._rows = _area_weights(int(source_resolution[1]), self.size[1])
+
+    def __call__(self, image):
+        height, width = image.shape[:2]
+        rows = self._rows @ image.reshape(height, width * 3).astype(np.float32)
+        rows = rows.reshape(self.size[1], width, 3)
+        out = np.tensordot(self._columns, rows, axes=([1], [1])).transpose(1, 0, 2)
+        return np.clip(np.rint(out), 0, 255).astype(np.uint8)
+
+
+def image_space(shape, spaces):
+    """Box(0, 255, shape (H, W, 3), uint8) for a camera's images."""
+    return spaces.Box(0, 255, shape=tuple(shape), dtype=np.uint8)
