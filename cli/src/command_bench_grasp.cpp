@@ -17,6 +17,7 @@
 #include "crisp/session/rig.hpp"
 #include "crisp/session/run_session.hpp"
 #include "median.hpp"
+#include "pick_and_place_summary.hpp"
 #include "robot_options.hpp"
 
 namespace crisp::cli {
@@ -102,19 +103,14 @@ int benchGrasp(BenchGraspOptions o) {
     }
     trial_s.push_back(t.sim_s);
     wall_s.push_back(t.wall_s);
-    rows.push_back({{"seed", t.seed},
-                    {"cube", {{"x_m", t.cube_x}, {"y_m", t.cube_y}, {"yaw_rad", t.cube_yaw}}},
-                    {"success", r.success},
-                    {"held", r.held},
-                    {"placed", r.placed},
-                    {"grasp", r.grasp},
-                    {"lift_m", r.lift_m},
-                    {"slip_mm", r.slip_mm},
-                    {"grasp_force_n", r.grasp_force_n},
-                    {"place_error_m", r.place_error_m},
-                    {"trial_s", t.sim_s},
-                    {"wall_s", t.wall_s},
-                    {"fault", t.fault.empty() ? json(nullptr) : json(t.fault)}});
+    // The run summary's pick_and_place keys, and the trial's own.
+    json row = pickAndPlaceJson(r);
+    row["seed"] = t.seed;
+    row["cube"] = {{"x_m", t.cube_x}, {"y_m", t.cube_y}, {"yaw_rad", t.cube_yaw}};
+    row["trial_s"] = t.sim_s;
+    row["wall_s"] = t.wall_s;
+    row["fault"] = t.fault.empty() ? json(nullptr) : json(t.fault);
+    rows.push_back(std::move(row));
   }
   const json result = {{"robot", o.robot.resolve().name},
                        {"trials", o.trials},

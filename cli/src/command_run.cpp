@@ -341,12 +341,9 @@ void printRunSummary(const session::RunReport& run) {
       fmt::print("  can        {} ({}): {} replies, {} missing, {} late, {} malformed\n", m.joint,
                  m.model, m.replies, m.missing, m.late, m.malformed);
   if (!run.input_error.empty()) fmt::print("  input      {}\n", run.input_error);
-  if (run.gripper) {
-    const loop::TickRecord& g = *run.gripper;
-    fmt::print("  gripper    opening {:.4f} m (target {:.4f} m), force {:.1f} N, {}\n",
-               g.gripper_opening, g.gripper_target, g.gripper_force,
-               control::graspStateName(static_cast<control::GraspState>(g.gripper_grasp)));
-  }
+  if (run.gripper)
+    fmt::print("  gripper    {}\n",
+               session::gripperSummaryText(session::gripperSummary(*run.gripper)));
   if (run.pick_and_place) printPickAndPlace(*run.pick_and_place);
   if (!run.dds.is_null()) printDdsSummary(run.dds);
   if (!run.log_path.empty())

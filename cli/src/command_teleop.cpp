@@ -19,6 +19,7 @@
 
 #include "command.hpp"
 #include "crisp/loop/control_loop.hpp"
+#include "crisp/session/gripper_summary.hpp"
 #include "crisp/session/run_ticks.hpp"
 #include "crisp/session/teleop_session.hpp"
 #include "file_roles.hpp"
@@ -178,10 +179,7 @@ void printTeleopSummary(const json& j) {
              j["contact"]["follower_force_rms_n"].get<double>(),
              j["contact"]["follower_force_max_n"].get<double>());
   if (!j["gripper"].is_null())
-    fmt::print("  gripper    follower grasp force max {:.1f} N, held {:.2f} s, last {}\n",
-               j["gripper"]["follower_grasp_force_max_n"].get<double>(),
-               j["gripper"]["follower_held_s"].get<double>(),
-               j["gripper"]["follower_grasp"].get<std::string>());
+    fmt::print("  gripper    {}\n", session::followerGripperSummaryText(j["gripper"]));
   if (j["faults"].empty()) {
     fmt::print("  faults     none\n");
   } else {
@@ -229,13 +227,7 @@ void addCouplingResults(json& result, const teleop::TeleopStatistics& s, const T
   result["contact"] = {{"scene", scene},
                        {"follower_force_rms_n", rms(s.contact_sum_sq)},
                        {"follower_force_max_n", s.contact_max}};
-  result["gripper"] =
-      s.follower_gripper
-          ? json{{"follower_grasp_force_max_n", s.follower_grasp_force_max},
-                 {"follower_held_s", s.follower_held_s},
-                 {"follower_grasp",
-                  control::graspStateName(static_cast<control::GraspState>(s.follower_grasp))}}
-          : json(nullptr);
+  result["gripper"] = session::followerGripperSummary(s);
 }
 
 json armJson(const session::TeleopArmReport& arm) {

@@ -77,14 +77,23 @@ void appendValue(const TickRecord& r, LogField field, int joint, std::string& ou
       return appendField(out, r.wakeup_latency_us, comma);
     case LogField::kComputeUs:
       return appendField(out, r.compute_us, comma);
+    case LogField::kGripperOpening:
+      return appendField(out, r.gripper_opening, comma);
+    case LogField::kGripperTarget:
+      return appendField(out, r.gripper_target, comma);
+    case LogField::kGripperForce:
+      return appendField(out, r.gripper_force, comma);
+    case LogField::kGripperGrasp:
+      return appendField(out, r.gripper_grasp, comma);
   }
 }
 
 }  // namespace
 
-void appendLogRow(const TickRecord& r, int n, std::string& out) {
+void appendLogRow(const TickRecord& r, int n, std::string& out, bool gripper) {
   bool comma = false;
   for (const LogColumn& column : kLogColumns) {
+    if (column.gripper_only && !gripper) continue;
     for (int j = 0; j < (column.per_joint ? n : 1); ++j) {
       appendValue(r, column.field, j, out, comma);
       comma = true;
@@ -93,15 +102,15 @@ void appendLogRow(const TickRecord& r, int n, std::string& out) {
   out += '\n';
 }
 
-LogWriter::LogWriter(const std::string& path, int dof, SpscRing<TickRecord>& ring,
+LogWriter::LogWriter(const std::string& path, int dof, bool gripper, SpscRing<TickRecord>& ring,
                      std::function<void()> on_failure)
-    : path_(path), dof_(dof), ring_(ring), on_failure_(std::move(on_failure)) {
+    : path_(path), dof_(dof), gripper_(gripper), ring_(ring), on_failure_(std::move(on_failure)) {
   file_ = std::fopen(path.c_str(), "w");
   if (file_ == nullptr)
     throw std::runtime_error("cannot write the log " + path + ": " + std::strerror(errno));
   // Unbuffered: buffer_ is the buffer, and fwrite's count is then what the file took.
   std::setvbuf(file_, nullptr, _IONBF, 0);
-  const std::vector<std::string> columns = logColumnNames(dof);
+  const std::vector<std::string> columns = logColumnNames(dof, gripper);
   for (std::size_t i = 0; i < columns.size(); ++i) buffer_ += (i ? "," : "") + columns[i];
   buffer_ += "\n";
   // The header now, on the caller's thread: a log that takes nothing (/dev/full, a full disk)
@@ -132,7 +141,7 @@ void LogWriter::start() {
 void LogWriter::drain() {
   TickRecord record;
   while (ring_.pop(record)) {
-    appendLogRow(record, dof_, buffer_);
+    appendLogRow(record, dof_, buffer_, gripper_);
     if (buffer_.size() > (1u << 20)) flush();
   }
   flush();

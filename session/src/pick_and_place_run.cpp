@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "crisp/control/gripper.hpp"
+#include "crisp/session/gripper_summary.hpp"
 #include "crisp/session/spec_error.hpp"
 
 namespace crisp::session {
@@ -62,7 +63,7 @@ PickAndPlaceReport evaluatePickAndPlace(const PickAndPlaceSetup& setup,
   const loop::TickRecord& hold_end = probes[1];
   const loop::TickRecord& end = probes[2];
   const double half = 0.5 * setup.cube_edge;
-  report.grasp = control::graspStateName(static_cast<control::GraspState>(hold_end.gripper_grasp));
+  report.grasp = graspName(hold_end.gripper_grasp);
   report.grasp_force_n = hold_end.gripper_force;
   report.lift_m = objectPosition(hold_end).z() - half - setup.table_height;
   // In the hand's frame the cube should not move while it is held up.

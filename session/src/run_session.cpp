@@ -180,7 +180,7 @@ RunSession::RunSession(Rig& rig, const SessionConfig& config)
                                                    p.live->requests());
   if (!config_.log_path.empty())
     p.writer = std::make_unique<loop::LogWriter>(
-        config_.log_path, model.dof(), *loop_->logRing(),
+        config_.log_path, model.dof(), gripper.has_value(), *loop_->logRing(),
         [loop = loop_.get()] { loop->requestFault(loop::FaultReason::kLogWriteFailed); });
   p.recording = EpisodeRecording::open(
       config_.recording, *loop_,

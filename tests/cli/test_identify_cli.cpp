@@ -187,6 +187,16 @@ TEST_F(IdentifyFrictionCli, ExciteThenIdentifyRecoversThePlantsFriction) {
   EXPECT_EQ(summary["rows"], 30000);
   EXPECT_TRUE(summary["faults"].empty());
   EXPECT_TRUE(summary["plant_friction"].get<bool>());
+  {  // fr3 carries the Franka Hand: the log ends with the gripper's columns, which the
+     // reader passes over (extra columns are ignored).
+    std::ifstream in(log);
+    std::string header;
+    std::getline(in, header);
+    const std::string tail =
+        ",compute_us,gripper_opening,gripper_target,gripper_force,gripper_grasp";
+    ASSERT_GE(header.size(), tail.size());
+    EXPECT_EQ(header.substr(header.size() - tail.size()), tail) << header;
+  }
   const CommandResult fit =
       crisp("identify-friction " + log + " --robot fr3 --torque-lag 1 --json", *dir_);
   ASSERT_EQ(fit.exit_code, 0) << fit.err;

@@ -78,6 +78,18 @@ std::vector<std::string> expectedColumns(int n) {
   return columns;
 }
 
+// The columns a robot with a gripper adds at the end (crisp-run(1) LOG).
+std::vector<std::string> expectedColumnsWithGripper(int n) {
+  std::vector<std::string> columns = expectedColumns(n);
+  for (const char* name : {"gripper_opening", "gripper_target", "gripper_force", "gripper_grasp"})
+    columns.push_back(name);
+  return columns;
+}
+
+std::size_t columnOf(const std::vector<std::string>& header, const std::string& name) {
+  return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+}
+
 TEST(RunCli, TheFigureEightDemoReportsItsTrackingAndEveryDocumentedKey) {
   const nlohmann::json r =
       runJson("run --robot fr3 --demo figure-eight --target-rate 10 --duration 3 --fast");
@@ -124,9 +136,10 @@ TEST(RunCli, SigintStopsCleanlyWithACompleteLogThatParsesBack) {
   EXPECT_EQ(r["ring_drops"], 0);
 
   const Csv csv = readCsv(log);
-  EXPECT_EQ(csv.header, expectedColumns(7));
-  ASSERT_EQ(csv.rows.size(), ticks);  // rows = ticks: nothing lost
-  const std::size_t tick_column = csv.header.size() - 3;
+  EXPECT_EQ(csv.header, expectedColumnsWithGripper(7));  // fr3 carries the Franka Hand
+  ASSERT_EQ(csv.rows.size(), ticks);                     // rows = ticks: nothing lost
+  const std::size_t tick_column = columnOf(csv.header, "tick");
+  ASSERT_LT(tick_column, csv.header.size());
   for (std::size_t k = 0; k < csv.rows.size(); ++k) {
     ASSERT_EQ(csv.rows[k].size(), csv.header.size()) << "row " << k;
     EXPECT_EQ(csv.rows[k][tick_column], static_cast<double>(k));
@@ -211,6 +224,55 @@ TEST(RunCli, TheStallLimitIsAnOptionAndBadValuesAreUsageErrors) {
   const nlohmann::json r = runJson("run --robot fr3 --stall-limit 0.2 --duration 0.2 --fast");
   EXPECT_DOUBLE_EQ(r["loop"]["stall_limit_s"].get<double>(), 0.2);
   EXPECT_EQ(r["loop"]["stalls"], 0);
+}
+
+// A bare arm's log is the layout from before the gripper, column for column.
+TEST(RunCli, ALogOfARobotWithoutAGripperHasNoGripperColumns) {
+  const std::string log = temp("crisp_run_flange_log.csv");
+  const nlohmann::json r =
+      runJson("run --robot fr3_flange --demo circle --duration 0.3 --fast --log " + log);
+  EXPECT_FALSE(r.contains("gripper")) << r.dump();
+  const Csv csv = readCsv(log);
+  EXPECT_EQ(csv.header, expectedColumns(7));
+  ASSERT_EQ(csv.rows.size(), 300u);
+  for (const std::vector<double>& row : csv.rows) ASSERT_EQ(row.size(), csv.header.size());
+}
+
+// The pick-and-place's log: the fingers close on the 5 cm cube (the opening stops at it,
+// short of the closing target), squeeze with the script's 42 N and the verdict is held
+// (code 3) through the hold, then the hand opens again at the place.
+TEST(RunCli, TheLogOfAPickAndPlaceShowsTheGraspInTheGrippersColumns) {
+  const std::string log = temp("crisp_run_pick_log.csv");
+  const nlohmann::json r =
+      runJson("run --robot fr3 --demo pick-and-place --scene table-cube --fast --log " + log);
+  ASSERT_TRUE(r["pick_and_place"]["success"].get<bool>()) << r.dump();
+  const Csv csv = readCsv(log);
+  ASSERT_EQ(csv.header, expectedColumnsWithGripper(7));
+  ASSERT_EQ(csv.rows.size(), r["ticks"].get<std::size_t>());
+  const std::size_t opening = columnOf(csv.header, "gripper_opening");
+  const std::size_t target = columnOf(csv.header, "gripper_target");
+  const std::size_t force = columnOf(csv.header, "gripper_force");
+  const std::size_t grasp = columnOf(csv.header, "gripper_grasp");
+  std::size_t held_rows = 0;
+  double held_opening_min = 1, held_opening_max = 0;
+  for (const std::vector<double>& row : csv.rows) {
+    ASSERT_EQ(row.size(), csv.header.size());
+    ASSERT_GE(row[grasp], 0.0);
+    ASSERT_LE(row[grasp], 4.0);  // a GraspState code
+    ASSERT_GE(row[opening], -0.005);
+    ASSERT_LE(row[opening], 0.085);
+    if (row[grasp] != 3.0) continue;
+    ++held_rows;
+    held_opening_min = std::min(held_opening_min, row[opening]);
+    held_opening_max = std::max(held_opening_max, row[opening]);
+    EXPECT_LT(row[target], row[opening] - 0.002);  // stopped short of the closing target
+    EXPECT_NEAR(row[force], 42.0, 42.0 * 0.05);
+  }
+  EXPECT_GT(held_rows, 2000u);         // at least the 2 s hold
+  EXPECT_GT(held_opening_min, 0.045);  // the cube's 5 cm between the fingers
+  EXPECT_LT(held_opening_max, 0.051);
+  EXPECT_GT(csv.rows.front()[opening], 0.07);  // open at the start
+  EXPECT_GT(csv.rows.back()[opening], 0.07);   // and again after the place
 }
 
 TEST(RunCli, JointTargetsFromACsvAreReached) {

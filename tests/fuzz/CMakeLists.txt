@@ -43,7 +43,12 @@ set(CRISP_FUZZ_LIBRARIES_target_jsonl crisp::loop crisp::presets)
 set(CRISP_FUZZ_LIBRARIES_can_reply crisp::can)
 if(TARGET crisp_dds)
   list(APPEND CRISP_FUZZ_TARGETS dds_target)
-  set(CRISP_FUZZ_LIBRARIES_dds_target crisp::dds)
+  # The robot preset's gripper block read by the session's reader alone (the rest of the
+  # session, MuJoCo and the recorders, is not what this target is about).
+  set(CRISP_FUZZ_SOURCES_dds_target ${CMAKE_SOURCE_DIR}/session/src/gripper_description.cpp)
+  set(CRISP_FUZZ_INCLUDES_dds_target ${CMAKE_SOURCE_DIR}/session/include
+                                     ${CMAKE_SOURCE_DIR}/session/src)
+  set(CRISP_FUZZ_LIBRARIES_dds_target crisp::dds yaml-cpp fmt::fmt)
 endif()
 
 function(crisp_fuzz_executable executable target)

@@ -3,8 +3,12 @@
 // and target_validation's checks, then the loop's mailboxes, as RobotBridge::takeTargets
 // does. Whatever validation admits, the loop must accept (finite, the robot's sizes).
 //
-// Input: messages one after another, each a topic byte (% 4: 0 target_pose, 1
-// target_joint, 2 target_wrench, 3 target_stiffness) and its fields in IDL order, in the
+// The loop has the FR3's gripper (the Franka Hand of its robot preset), so the gripper's
+// command topic goes the same way (gripper_wire's gripperTarget, then the gripper mailbox).
+//
+// Input: messages one after another, each a topic byte (% 5: 0 target_pose, 1
+// target_joint, 2 target_wrench, 3 target_stiffness, 4
+// gripper/gripper_position_controller/commands) and its fields in IDL order, in the
 // encoding of fuzz_support.hpp's ByteReader: integers and doubles little-endian as they are,
 // a string as a length byte and its bytes (length 255: a null pointer), a sequence as a
 // count byte (% 16; 15: a null buffer) and its elements. A joint name whose length byte is
@@ -16,12 +20,16 @@
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
+#include "crisp/dds/gripper_wire.hpp"
 #include "crisp/dds/message_types.hpp"
 #include "crisp/dds/ros_values.hpp"
 #include "crisp/dds/target_validation.hpp"
 #include "crisp/loop/backend.hpp"
 #include "crisp/loop/control_law.hpp"
 #include "crisp/loop/control_loop.hpp"
+#include "crisp/session/gripper_description.hpp"
 #include "fuzz_support.hpp"
 #include "idle_loop.hpp"
 
@@ -144,8 +152,8 @@ void wrench(crisp::fuzz::ByteReader& in, Arena& arena, crisp::loop::TargetPublis
   CRISP_FUZZ_CHECK(targets.publishWrench(target));
 }
 
-void stiffness(crisp::fuzz::ByteReader& in, Arena& arena, crisp::loop::TargetPublisher& targets) {
-  Float64MultiArrayMsg message{};
+// A std_msgs/Float64MultiArray: its layout (dimensions, offset), then its data.
+void multiArray(crisp::fuzz::ByteReader& in, Arena& arena, Float64MultiArrayMsg& message) {
   const int dimensions = in.byte() % 4;
   auto& dims = arena.dimensions();
   for (int i = 0; i < dimensions; ++i) {
@@ -159,6 +167,11 @@ void stiffness(crisp::fuzz::ByteReader& in, Arena& arena, crisp::loop::TargetPub
   message.layout.dim._buffer = dims.empty() ? nullptr : dims.data();
   message.layout.data_offset = in.integral<std::uint32_t>();
   message.data = arena.doubles(in);
+}
+
+void stiffness(crisp::fuzz::ByteReader& in, Arena& arena, crisp::loop::TargetPublisher& targets) {
+  Float64MultiArrayMsg message{};
+  multiArray(in, arena, message);
   crisp::Matrix6 target;
   if (stiffnessTarget(toValue(message), target) != InvalidReason::kNone) return;
   CRISP_FUZZ_CHECK(target.allFinite() && target.diagonal().minCoeff() >= 0.0 &&
@@ -166,17 +179,48 @@ void stiffness(crisp::fuzz::ByteReader& in, Arena& arena, crisp::loop::TargetPub
   CRISP_FUZZ_CHECK(targets.publishStiffness(target));
 }
 
+// The FR3's gripper, as its robot preset declares it.
+const crisp::control::GripperParameters& fr3Gripper() {
+  static const crisp::control::GripperParameters gripper = [] {
+    const std::string file = std::string(CRISP_DATA_DIR) + "/robots/fr3/fr3.yaml";
+    return crisp::session::parseGripperDescription(YAML::LoadFile(file)["gripper"], file)
+        .parameters;
+  }();
+  return gripper;
+}
+
+// Whatever the check admits is a command within the gripper's figures (what the loop's
+// clamps then leave as it is), and a refusal says why.
+void gripper(crisp::fuzz::ByteReader& in, Arena& arena, crisp::loop::TargetPublisher& targets) {
+  Float64MultiArrayMsg message{};
+  multiArray(in, arena, message);
+  const crisp::control::GripperParameters& p = fr3Gripper();
+  crisp::control::GripperCommand command;
+  std::string problem;
+  const InvalidReason reason = gripperTarget(toValue(message), p, command, problem);
+  CRISP_FUZZ_CHECK((reason == InvalidReason::kNone) == problem.empty());
+  if (reason != InvalidReason::kNone) return;
+  constexpr double kSlack = 1e-9;
+  CRISP_FUZZ_CHECK(std::isfinite(command.opening) && std::isfinite(command.speed) &&
+                   std::isfinite(command.force));
+  CRISP_FUZZ_CHECK(command.opening >= p.opening_min - kSlack &&
+                   command.opening <= p.opening_max + kSlack);
+  CRISP_FUZZ_CHECK(command.speed >= 0.0 && command.speed <= p.max_speed + kSlack);
+  CRISP_FUZZ_CHECK(command.force >= 0.0 && command.force <= p.force_peak + kSlack);
+  CRISP_FUZZ_CHECK(targets.publishGripper(command));
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static auto* fixture = new crisp::fuzz::IdleLoop(
-      crisp::fuzz::fr3Model());  // never destroyed: no thread to join at exit
+      crisp::fuzz::fr3Model(), fr3Gripper());  // never destroyed: no thread to join at exit
   static auto* targets = new crisp::loop::TargetPublisher(
       fixture->loop.claimTargets("fuzz", crisp::loop::TargetKinds::all()));
   crisp::fuzz::ByteReader in(data, size);
   Arena arena;
   for (int message = 0; message < 64 && in.remaining() > 0; ++message) {
-    switch (in.byte() % 4) {
+    switch (in.byte() % 5) {
       case 0:
         pose(in, arena, *targets);
         break;
@@ -186,8 +230,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       case 2:
         wrench(in, arena, *targets);
         break;
-      default:
+      case 3:
         stiffness(in, arena, *targets);
+        break;
+      default:
+        gripper(in, arena, *targets);
         break;
     }
   }

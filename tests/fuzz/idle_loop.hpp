@@ -1,6 +1,7 @@
 #pragma once
 // A control loop that is never started, for feeding its mailboxes: a backend and a control
-// law that do nothing, for the FR3's 7 joints.
+// law that do nothing, for the FR3's 7 joints, with or without a gripper.
+#include <optional>
 #include <string>
 
 #include "crisp/control/controller.hpp"
@@ -12,7 +13,9 @@ namespace crisp::fuzz {
 
 class IdleBackend final : public loop::Backend {
  public:
+  explicit IdleBackend(bool gripper = false) : gripper_(gripper) {}
   std::string name() const override { return "idle"; }
+  bool hasGripper() const override { return gripper_; }
   int dof() const override { return 7; }
   void configure(const loop::BackendState&) override {}
   loop::BackendStatus read(loop::BackendState&) noexcept override {
@@ -20,6 +23,9 @@ class IdleBackend final : public loop::Backend {
   }
   loop::BackendStatus write(const VectorX&) noexcept override { return loop::BackendStatus::kOk; }
   void stop() noexcept override {}
+
+ private:
+  bool gripper_;
 };
 
 class IdleLaw final : public loop::ControlLaw {
@@ -36,8 +42,16 @@ class IdleLaw final : public loop::ControlLaw {
   control::ControllerOutput output_;
 };
 
+inline loop::LoopConfig idleConfig(const std::optional<control::GripperParameters>& gripper) {
+  loop::LoopConfig config;
+  config.gripper = gripper;
+  return config;
+}
+
 struct IdleLoop {
-  explicit IdleLoop(const Model& model) : loop(model, backend, law, config) {}
+  explicit IdleLoop(const Model& model,
+                    const std::optional<control::GripperParameters>& gripper = std::nullopt)
+      : backend(gripper.has_value()), config(idleConfig(gripper)), loop(model, backend, law, config) {}
   IdleBackend backend;
   IdleLaw law;
   loop::LoopConfig config;

@@ -99,11 +99,20 @@ def wrench(force, torque):
         struct.pack("<d", v) for v in force + torque)
 
 
-def stiffness(values, dims=1):
-    out = b"\x03" + bytes([dims])
+def multi_array(topic, values, dims=1):
+    out = bytes([topic, dims])
     for _ in range(dims):
         out += text("") + struct.pack("<II", len(values), len(values))
     return out + struct.pack("<I", 0) + doubles(values)
+
+
+def stiffness(values, dims=1):
+    return multi_array(3, values, dims)
+
+
+def gripper(values, dims=0):
+    """gripper/gripper_position_controller/commands: [finger m, finger speed m/s, force N]."""
+    return multi_array(4, values, dims)
 
 
 HOME = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
@@ -120,3 +129,12 @@ write("dds_target", "stiffness_negative.bin", stiffness([600, -1, 600, 30, 30, 3
 write("dds_target", "all_topics.bin",
       pose([0.3, 0.0, 0.5], [0.0, 0.0, 0.0, 1.0]) + joint([], HOME) +
       wrench([1.0, 0.0, 0.0], [0.0, 0.0, 0.0]) + stiffness([100] * 6))
+write("dds_target", "gripper_commands.bin",
+      gripper([0.04]) + gripper([0.0, 0.05, 70.0]) + gripper([0.02, 0.0], dims=1))
+write("dds_target", "gripper_refused.bin",
+      gripper([0.05]) + gripper([-0.001]) + gripper([float("nan")]) + gripper([]) +
+      gripper([0.02, 0.2]) + gripper([0.02, 0.05, 150.0]) + gripper([0.0, 0.0, 0.0, 0.0]) +
+      gripper([float("inf"), 0.0, 70.0]))
+write("dds_target", "all_topics_and_gripper.bin",
+      pose([0.3, 0.0, 0.5], [0.0, 0.0, 0.0, 1.0]) + gripper([0.01, 0.1, 140.0]) +
+      joint([], HOME) + gripper([0.04, 0.0, 0.0]))

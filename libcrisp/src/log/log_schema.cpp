@@ -9,9 +9,10 @@ std::string logColumnName(LogField field, int joint) {
   return name;
 }
 
-std::vector<std::string> logColumnNames(int dof) {
+std::vector<std::string> logColumnNames(int dof, bool gripper) {
   std::vector<std::string> names;
   for (const LogColumn& column : kLogColumns) {
+    if (column.gripper_only && !gripper) continue;
     const int count = column.per_joint ? dof : 1;
     for (int j = 0; j < count; ++j) names.push_back(logColumnName(column.field, j));
   }

@@ -3,6 +3,7 @@
 // value of a row lands in the column the table names for it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 #include <sstream>
 
@@ -23,9 +24,24 @@ TEST(LogSchema, HeaderStartsWithTimeThenJointPositionsVelocitiesTorques) {
   EXPECT_EQ(names.size(), 4u * 3 + 27);
 }
 
+// A robot with a gripper: the same header and four columns after it, in the order the
+// schema documents; without one, none of them.
+TEST(LogSchema, TheGrippersColumnsAreAddedAtTheEndOnlyForARobotWithAGripper) {
+  const std::vector<std::string> arm = logColumnNames(7);
+  const std::vector<std::string> hand = logColumnNames(7, true);
+  ASSERT_EQ(hand.size(), arm.size() + 4);
+  EXPECT_EQ(std::vector<std::string>(hand.begin(), hand.begin() + arm.size()), arm);
+  EXPECT_EQ(std::vector<std::string>(hand.begin() + arm.size(), hand.end()),
+            (std::vector<std::string>{"gripper_opening", "gripper_target", "gripper_force",
+                                      "gripper_grasp"}));
+  for (const std::string& name : arm) EXPECT_EQ(name.rfind("gripper", 0), std::string::npos);
+  for (const char* name : {"gripper_opening", "gripper_target", "gripper_force", "gripper_grasp"})
+    EXPECT_EQ(findColumn(arm, name), -1) << name;
+}
+
 TEST(LogSchema, IndexOfEveryColumnIsWhereItsNameIs) {
   for (int dof = 1; dof <= kMaxDof; ++dof) {
-    const std::vector<std::string> names = logColumnNames(dof);
+    const std::vector<std::string> names = logColumnNames(dof, true);
     EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size()) << dof;
     for (const LogColumn& column : kLogColumns) {
       for (int j = 0; j < (column.per_joint ? dof : 1); ++j) {
@@ -62,14 +78,18 @@ TEST(LogSchema, WriterPutsEveryValueInTheColumnNamedForIt) {
   r.rotation_error = 91.5;
   r.wakeup_latency_us = 92.5;
   r.compute_us = 93.5;
+  r.gripper_opening = 0.0375;
+  r.gripper_target = 0.0125;
+  r.gripper_force = 41.5;
+  r.gripper_grasp = 3;
   std::string row;
-  loop::appendLogRow(r, kDof, row);
+  loop::appendLogRow(r, kDof, row, true);
   ASSERT_EQ(row.back(), '\n');
   row.pop_back();
   std::vector<std::string> fields;
   std::stringstream stream(row);
   for (std::string field; std::getline(stream, field, ',');) fields.push_back(field);
-  const std::vector<std::string> names = logColumnNames(kDof);
+  const std::vector<std::string> names = logColumnNames(kDof, true);
   ASSERT_EQ(fields.size(), names.size());
   const auto value = [&](const char* name) { return fields[findColumn(names, name)]; };
   EXPECT_EQ(value("t"), "4.321");
@@ -89,6 +109,16 @@ TEST(LogSchema, WriterPutsEveryValueInTheColumnNamedForIt) {
   EXPECT_EQ(value("tick"), "4321");
   EXPECT_EQ(value("wakeup_latency_us"), "92.5");
   EXPECT_EQ(value("compute_us"), "93.5");
+  EXPECT_EQ(value("gripper_opening"), "0.0375");
+  EXPECT_EQ(value("gripper_target"), "0.0125");
+  EXPECT_EQ(value("gripper_force"), "41.5");
+  EXPECT_EQ(value("gripper_grasp"), "3");
+  // Without a gripper the row ends at compute_us, whatever the record's gripper fields hold.
+  std::string arm_row;
+  loop::appendLogRow(r, kDof, arm_row);
+  EXPECT_EQ(std::count(arm_row.begin(), arm_row.end(), ','),
+            static_cast<std::ptrdiff_t>(logColumnNames(kDof).size()) - 1);
+  EXPECT_EQ(arm_row.substr(arm_row.size() - 6), ",93.5\n");
 }
 
 }  // namespace

@@ -642,7 +642,7 @@ TEST(ControlLoop, ConcurrentPublishersAt10kHzCrossWhole) {
   TargetPublisher stiffness = loop.claimTargets("stiffness thread", TargetKind::kStiffness);
   ParameterPublisher parameters = loop.claimParameters("parameter thread");
   const std::string path = test::tempPath("loop_concurrent.csv");
-  LogWriter writer(path, 7, *loop.logRing());
+  LogWriter writer(path, 7, false, *loop.logRing());
   writer.start();
   loop.start();
   std::atomic<bool> stop{false};
@@ -741,7 +741,7 @@ TEST(LogWriter, OneRowPerTickThatParsesBack) {
   f.backend.state_.qd = VectorX::Constant(7, 0.1);
   ControlLoop loop(f.model, f.backend, f.law, f.config);
   const std::string path = test::tempPath("loop_log.csv");
-  LogWriter writer(path, 7, *loop.logRing());
+  LogWriter writer(path, 7, false, *loop.logRing());
   writer.start();
   loop.start();
   loop.join();

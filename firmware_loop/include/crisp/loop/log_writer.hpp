@@ -15,18 +15,19 @@
 
 namespace crisp::loop {
 
-// Appends one CSV row (with its newline), the columns of kLogColumns in order; numbers in
-// their shortest exact form.
-void appendLogRow(const TickRecord& record, int dof, std::string& out);
+// Appends one CSV row (with its newline), the columns of kLogColumns in order (the
+// gripper's with `gripper` only); numbers in their shortest exact form.
+void appendLogRow(const TickRecord& record, int dof, std::string& out, bool gripper = false);
 
 class LogWriter {
  public:
-  // Creates the file and writes the header; throws std::runtime_error naming the file.
+  // Creates the file and writes the header (with the gripper's columns when `gripper`, the
+  // robot has one); throws std::runtime_error naming the file.
   // on_failure, if given, is called once at the first refused write (here, if the header is
   // refused; later, on the writer's thread),
   // so that a loop running as fast as it can faults at once (a supervisor that looks every
   // few tens of milliseconds may look after the run ended).
-  LogWriter(const std::string& path, int dof, SpscRing<TickRecord>& ring,
+  LogWriter(const std::string& path, int dof, bool gripper, SpscRing<TickRecord>& ring,
             std::function<void()> on_failure = {});
   ~LogWriter();
   LogWriter(const LogWriter&) = delete;
@@ -52,6 +53,7 @@ class LogWriter {
 
   std::string path_;
   int dof_;
+  bool gripper_;
   SpscRing<TickRecord>& ring_;
   std::function<void()> on_failure_;
   std::FILE* file_ = nullptr;
