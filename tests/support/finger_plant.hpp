@@ -18,6 +18,7 @@ struct FingerPlant {
   double contact_k = 2e5;   // N/m: a firm object (40 N squeeze: 0.2 mm)
   double contact_d = 200;   // N s/m
   double contact_force = 0; // N, the last substep's
+  double damping = 0;       // N s/m on the opening's rate (a drive's drag; 0: none)
 
   // Advances dt under a closing force F (N, + closes).
   void step(double closing_force, double dt, int substeps = 10) {
@@ -26,7 +27,7 @@ struct FingerPlant {
       contact_force = 0.0;
       if (object && x < object_width)
         contact_force = std::fmax(0.0, contact_k * (object_width - x) - contact_d * v);
-      const double a = (-closing_force + contact_force) / mass;
+      const double a = (-closing_force + contact_force - damping * v) / mass;
       v += a * h;
       x += v * h;
       if (x < x_min) x = x_min, v = std::fmax(v, 0.0);

@@ -223,6 +223,14 @@ loop::BackendStatus CanBackend::read(loop::BackendState& state) noexcept {
       increment(counters_[j].missing);
       countMiss(j);
     }
+    // A fault above spared the gripper's motor: its reply is past the deadline too.
+    if (gripper_held_.load(std::memory_order_relaxed) && motors_[dof()].awaiting) {
+      motors_[dof()].awaiting = false;
+      increment(counters_[dof()].missing);
+      countMiss(dof());
+    }
+  } else if (gripper_held_.load(std::memory_order_relaxed)) {
+    awaitHeldGripper();
   }
   fillState(state);
   return fault() == CanFault::kNone ? loop::BackendStatus::kOk : faultStatus();
@@ -230,7 +238,10 @@ loop::BackendStatus CanBackend::read(loop::BackendState& state) noexcept {
 
 loop::BackendStatus CanBackend::write(const VectorX& tau) noexcept {
   if (!running_) return loop::BackendStatus::kDisconnected;
-  if (fault() != CanFault::kNone) return faultStatus();
+  if (fault() != CanFault::kNone) {
+    if (gripper_held_.load(std::memory_order_relaxed)) commandHeldGripper();
+    return faultStatus();
+  }
   // read() was skipped: those replies never made it in time.
   for (int j = 0; j < motorCount() && fault() == CanFault::kNone; ++j) {
     if (!motors_[j].awaiting) continue;
@@ -303,38 +314,129 @@ void CanBackend::fillState(loop::BackendState& state) const noexcept {
 // ---------------------------------------------------------------------------------------
 // Faults and the safe state.
 
-void CanBackend::sendToAll(const FrameData& data) noexcept {
-  for (int j = 0; j < motorCount(); ++j) {
-    buses_[motors_[j].bus].socket.send(makeFrame(config_.motor(j).motor_id, data.data(), 8));
+void CanBackend::enterSafeState(bool keep_gripper) noexcept {
+  const int stopped = keep_gripper ? dof() : motorCount();  // the gripper's motor is last
+  for (int j = 0; j < stopped; ++j) {
+    const FrameData zero = encodeCommand(MitCommand{}, config_.motor(j).limits);
+    buses_[motors_[j].bus].socket.send(makeFrame(config_.motor(j).motor_id, zero.data(), 8));
   }
-}
-
-void CanBackend::sendZeroTorque() noexcept {
-  for (int j = 0; j < motorCount(); ++j) {
-    const FrameData data = encodeCommand(MitCommand{}, config_.motor(j).limits);
-    buses_[motors_[j].bus].socket.send(makeFrame(config_.motor(j).motor_id, data.data(), 8));
-  }
-}
-
-void CanBackend::enterSafeState() noexcept {
-  sendZeroTorque();
-  sendToAll(encodeSpecial(SpecialFrame::kExitMotorMode));
-  motors_enabled_ = false;
-  unanswered_frames_ += 2 * motorCount();
-  for (int j = 0; j < motorCount(); ++j) {
+  const FrameData exit = encodeSpecial(SpecialFrame::kExitMotorMode);
+  for (int j = 0; j < stopped; ++j)
+    buses_[motors_[j].bus].socket.send(makeFrame(config_.motor(j).motor_id, exit.data(), 8));
+  motors_enabled_ = keep_gripper;
+  unanswered_frames_ += 2 * stopped;
+  for (int j = 0; j < stopped; ++j) {
     if (motors_[j].awaiting) ++unanswered_frames_;
     motors_[j].awaiting = false;
   }
+  if (!keep_gripper) gripper_held_.store(false, std::memory_order_release);
+}
+
+bool CanBackend::faultSparesGripper(CanFault fault, int joint) const noexcept {
+  if (!hasGripper() || !running_ || joint == dof()) return false;
+  // A bus that failed takes the gripper's motor with it when it is the gripper's (or unknown).
+  if (fault == CanFault::kBusFailed) return joint >= 0 && motors_[joint].bus != motors_[dof()].bus;
+  return true;
 }
 
 void CanBackend::raiseFault(CanFault fault, int joint, std::uint8_t status, int error) noexcept {
-  if (fault_.load(std::memory_order_relaxed) != CanFault::kNone) return;
+  if (fault_.load(std::memory_order_relaxed) != CanFault::kNone) {
+    // Already in the safe state: only the spared gripper's motor can fail now.
+    if (gripper_held_.load(std::memory_order_relaxed) &&
+        (joint == dof() || !faultSparesGripper(fault, joint)))
+      releaseGripper(fault, status);
+    return;
+  }
   fault_joint_ = joint;
   fault_status_ = status;
   fault_errno_ = error;
   fault_tick_ = ticks_.load(std::memory_order_relaxed);
+  const bool spare_gripper = faultSparesGripper(fault, joint);
+  gripper_spared_ = spare_gripper;
+  gripper_held_.store(spare_gripper, std::memory_order_release);
   fault_.store(fault, std::memory_order_release);
-  enterSafeState();
+  enterSafeState(spare_gripper);
+}
+
+void CanBackend::releaseGripper(CanFault fault, std::uint8_t status) noexcept {
+  gripper_release_status_ = status;
+  gripper_release_.store(fault, std::memory_order_release);
+  enterSafeState();  // the arm's motors again (harmless: they are off), and the gripper's
+}
+
+// The spared gripper's reply to the last command, awaited as every reply is on a tick.
+void CanBackend::awaitHeldGripper() noexcept {
+  const int g = dof();
+  if (!motors_[g].awaiting) return;
+  const double deadline = sent_time_ + config_.options.reply_timeout;
+  pollfd fd{buses_[motors_[g].bus].socket.fd(), POLLIN, 0};
+  for (;;) {
+    drainHeldGripperBus();
+    if (!gripper_held_.load(std::memory_order_relaxed) || !motors_[g].awaiting) return;
+    const double remaining = deadline - monotonicSeconds();
+    if (remaining <= 0.0) break;
+    const timespec timeout = toTimespec(remaining);
+    if (::ppoll(&fd, 1, &timeout, nullptr) == 0) {
+      drainHeldGripperBus();
+      break;
+    }
+  }
+  if (!gripper_held_.load(std::memory_order_relaxed) || !motors_[g].awaiting) return;
+  motors_[g].awaiting = false;
+  increment(counters_[g].missing);
+  countMiss(g);  // a run of them releases it (raiseFault)
+}
+
+// The gripper's bus after a fault: the gripper's replies are handled as on any tick (an error
+// in them, or a damaged one, counts as it does then); any other frame answers the safe
+// state's frames, which stop() then need not wait for.
+void CanBackend::drainHeldGripperBus() noexcept {
+  const int g = dof();
+  Bus& bus = buses_[motors_[g].bus];
+  can_frame frame;
+  while (gripper_held_.load(std::memory_order_relaxed)) {
+    const ReceiveResult result = bus.socket.receive(frame);
+    if (result == ReceiveResult::kEmpty) return;
+    if (result == ReceiveResult::kFrame) {
+      bool id_ok = false;
+      if (findJoint(motors_[g].bus, frame, id_ok) == g && motors_[g].awaiting) {
+        handleFrame(motors_[g].bus, frame, monotonicSeconds());
+        continue;
+      }
+    } else if (result != ReceiveResult::kMalformed) {
+      releaseGripper(CanFault::kBusFailed, 0);
+      return;
+    }
+    if (unanswered_frames_ > 0) --unanswered_frames_;
+  }
+}
+
+void CanBackend::commandHeldGripper() noexcept {
+  const int g = dof();
+  drainHeldGripperBus();
+  if (gripper_held_.load(std::memory_order_relaxed) && motors_[g].awaiting) {  // read() skipped
+    motors_[g].awaiting = false;
+    increment(counters_[g].missing);
+    countMiss(g);
+  }
+  if (!gripper_held_.load(std::memory_order_relaxed)) return;
+  if (!std::isfinite(gripper_force_)) {
+    releaseGripper(CanFault::kInvalidCommand, 0);
+    return;
+  }
+  const CanJoint& motor = config_.motor(g);
+  MitCommand command;
+  command.t = config_.gripper->motorTorque(gripper_force_);
+  const FrameData data = encodeCommand(command, motor.limits);
+  const SendResult sent =
+      buses_[motors_[g].bus].socket.send(makeFrame(motor.motor_id, data.data(), 8));
+  if (sent == SendResult::kFailed) {
+    releaseGripper(CanFault::kBusFailed, 0);
+    return;
+  }
+  if (sent == SendResult::kBusy) increment(counters_[g].send_failures);
+  motors_[g].awaiting = true;
+  sent_time_ = monotonicSeconds();
 }
 
 loop::BackendStatus CanBackend::faultStatus() const noexcept {
@@ -350,9 +452,37 @@ loop::BackendStatus CanBackend::faultStatus() const noexcept {
   }
 }
 
+// What happened to the gripper's motor after an arm fault spared it.
+std::string CanBackend::grippersSafeState() const {
+  const CanFault released = gripper_release_.load(std::memory_order_acquire);
+  const std::string gripper = describeMotor(config_.motor(dof()));
+  const std::string kept =
+      "; the arm's motors were commanded zero torque and left motor mode; the gripper's motor (" +
+      gripper + ") kept its safe state (gripper: safe_state)";
+  switch (released) {
+    case CanFault::kNone:
+      return kept;
+    case CanFault::kMissedReplies:
+      return kept + ", then missed its replies and was stopped too";
+    case CanFault::kMotorError:
+      return kept + ", then reported " +
+             statusCodeText(config_.motor(dof()).family, gripper_release_status_) +
+             " and was stopped too";
+    case CanFault::kMotorDisabled:
+      return kept + ", then reported it is disabled and was stopped too";
+    case CanFault::kInvalidCommand:
+      return kept + ", then got a force that is not finite and was stopped too";
+    case CanFault::kBusFailed:
+      return kept + ", then its bus failed";
+  }
+  return kept;
+}
+
 std::string CanBackend::lastError() const {
   const CanFault kind = fault();
-  const std::string safe = "; all motors were commanded zero torque and left motor mode";
+  const std::string safe = kind != CanFault::kNone && gripper_spared_
+                               ? grippersSafeState()
+                               : "; all motors were commanded zero torque and left motor mode";
   const bool has_joint = fault_joint_ >= 0 && fault_joint_ < motorCount();
   const std::string motor = has_joint ? describeMotor(config_.motor(fault_joint_)) : "";
   char tick[64];
@@ -512,6 +642,9 @@ void CanBackend::configure(const loop::BackendState& /*initial: the motors say w
   unanswered_frames_ = 0;
   fault_.store(CanFault::kNone);
   fault_joint_ = -1;
+  gripper_spared_ = false;
+  gripper_held_.store(false);
+  gripper_release_.store(CanFault::kNone);
   for (Bus& bus : buses_) {  // whatever was on the bus before us
     can_frame stale;
     ReceiveResult result;

@@ -374,8 +374,13 @@ void MotorEmulator::handle(int bus, const can_frame& frame, double now) {
   active_[j] = command;
   commanded_[j] = true;
   reply(j, true, now);
+  // One step per tick: once every motor has its command, except those their host took out of
+  // motor mode after running them (an arm fault's stop: the host then commands only the
+  // gripper's motor, and the world goes on moving with it).
   for (int k = 0; k < config_.motorCount(); ++k) {
-    if (!absent_[k] && !commanded_[k]) return;
+    if (absent_[k] || commanded_[k]) continue;
+    const bool stopped_by_host = !records_[k].enabled && records_[k].last_command_before_exit_valid;
+    if (!stopped_by_host) return;
   }
   stepPlant();
   std::fill(commanded_.begin(), commanded_.end(), false);

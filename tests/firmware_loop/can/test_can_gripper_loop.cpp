@@ -2,7 +2,9 @@
 // limit) over the real CAN backend, the emulated bus and a gripper motor whose fingers an
 // analytic plant moves (the emulator's own, or finger_plant.hpp with an object). A target
 // is reached, closing on the object holds it at the force limit, and a silent or
-// over-current gripper motor puts the loop in its safe state naming the motor.
+// over-current gripper motor puts the loop in its safe state naming the motor. A silent or
+// over-current arm motor stops the arm's motors while the gripper keeps the force its
+// safe state gives it (hold by default, whatever the arm's safe state is).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -76,16 +78,28 @@ struct Rig {
     std::vector<loop::TickRecord> records;
     loop.start();
     loop::TickRecord r;
+    const auto snapshot = [&] {
+      motors = backend->emulator().records();
+      closing_force = probe->closing_force.load();
+      contact_force = probe->contact_force.load();
+      double opening = 0.0, speed = 0.0;
+      backend->emulator().gripperState(opening, speed, applied_force);
+      snapshot_opening = probe->opening.load();
+      gripper_held = backend->can().gripperHeldAfterFault();
+      snapshot_ticks = loop.ticks();
+    };
+    const auto due = [&] {
+      return snapshot_tick >= 0 && motors.empty() &&
+             loop.ticks() >= static_cast<std::uint64_t>(snapshot_tick);
+    };
+    // Looked at after every record: a loop that keeps pace with the reader would otherwise
+    // keep the inner loop going to the run's end.
     while (loop.running()) {
-      while (loop.logRing()->pop(r)) records.push_back(r);
-      if (snapshot_tick >= 0 && motors.empty() &&
-          loop.ticks() >= static_cast<std::uint64_t>(snapshot_tick)) {
-        motors = backend->emulator().records();
-        closing_force = probe->closing_force.load();
-        contact_force = probe->contact_force.load();
-        double opening = 0.0, speed = 0.0;
-        backend->emulator().gripperState(opening, speed, applied_force);
+      while (loop.logRing()->pop(r)) {
+        records.push_back(r);
+        if (due()) snapshot();
       }
+      if (due()) snapshot();
     }
     loop.join();
     while (loop.logRing()->pop(r)) records.push_back(r);
@@ -97,6 +111,9 @@ struct Rig {
   std::vector<EmulatedMotorRecord> motors;          // at snapshot_tick
   double closing_force = 0.0, contact_force = 0.0;  // the probe's
   double applied_force = 0.0;                       // the emulated motor's closing force
+  double snapshot_opening = 0.0;                    // the probe's
+  bool gripper_held = false;                        // gripperHeldAfterFault()
+  std::uint64_t snapshot_ticks = 0;                 // when the snapshot was taken
 };
 
 const control::GraspState kHeld = control::GraspState::kHeld;
@@ -243,6 +260,163 @@ TEST(CanGripperLoop, AnOverCurrentGripperMotorReachesTheSafeState) {
       << error;
   for (std::size_t k = fault.tick; k < records.size(); ++k)
     ASSERT_TRUE(records[k].flags & loop::kLoopFlagFault) << k;
+  expectAllMotorsOff(rig);
+}
+
+// ---------------------------------------------------------------------------------------
+// An arm motor's fault while the gripper holds the 5 cm object at 40 N (closed from 0.08 m
+// at 0.1 m/s: held well before 1 s, when the fault comes).
+
+struct ArmFault {
+  const char* name;
+  bool silent;  // a silent arm motor; else one reporting over-current
+};
+
+FaultInjection armFaultAtOneSecond(const ArmFault& kind) {
+  FaultInjection faults;
+  if (kind.silent) {
+    faults.joint = 3;  // fr3_joint4's motor alone
+    faults.silence_after = 1.0;
+  } else {
+    faults.error = parseMotorError("4:2@1.0", test::testArmConfig());  // AK80-64: over-current
+  }
+  return faults;
+}
+
+// After the fault: the arm's motors off, the gripper's still commanded.
+void expectArmOffGripperOn(const Rig& rig) {
+  ASSERT_EQ(rig.motors.size(), 8u);
+  for (int m = 0; m < 7; ++m) {
+    EXPECT_FALSE(rig.motors[m].enabled) << rig.config.motor(m).joint;
+    EXPECT_GE(rig.motors[m].exit, 2u) << rig.config.motor(m).joint;  // the probe's, the fault's
+  }
+  EXPECT_TRUE(rig.motors[7].enabled)
+      << rig.backend->lastError() << " snapshot at tick " << rig.snapshot_ticks;
+  EXPECT_EQ(rig.motors[7].exit, 1u);  // the start-up probe's only
+  EXPECT_TRUE(rig.gripper_held);
+}
+
+// The snapshot within a few ticks of its tick: the free-running loop waits for the test to
+// take its records, 64 at most ahead.
+constexpr std::size_t kPacedLog = 64;
+
+class CanGripperAfterAnArmFault
+    : public ::testing::TestWithParam<std::tuple<ArmFault, loop::SafeState>> {};
+
+// The default gripper safe state, hold: the fingers go on squeezing with the force they had,
+// for the second after the fault, whether the arm's safe state damps or lets go.
+TEST_P(CanGripperAfterAnArmFault, TheGripperHoldsItsForce) {
+  const auto [kind, arm_safe_state] = GetParam();
+  test::FingerPlant fingers;
+  fingers.object = true;
+  Rig rig(armFaultAtOneSecond(kind), &fingers);
+  rig.loop_config.log_capacity = kPacedLog;
+  rig.loop_config.safety.safe_state = arm_safe_state;
+  const std::vector<loop::TickRecord> records = rig.run(2200, {0.0, 0.0, 40.0}, 2000);
+  ASSERT_TRUE(rig.statistics.faulted());
+  const loop::FaultEvent& fault = rig.statistics.faults[0];
+  EXPECT_EQ(fault.reason,
+            kind.silent ? loop::FaultReason::kBackendTimeout : loop::FaultReason::kBackendError);
+  EXPECT_GE(fault.tick, 1000u);
+  EXPECT_LE(fault.tick, 1010u);
+  EXPECT_EQ(rig.backend->can().faultJoint(), 3);
+  EXPECT_NE(
+      rig.backend->lastError().find(kind.silent ? "fr3_joint4 (motor 0x04 on can1): no usable reply"
+                                                : "fr3_joint4 (motor 0x04 on can1): the motor "
+                                                  "reports over-current"),
+      std::string::npos)
+      << rig.backend->lastError();
+  EXPECT_EQ(records[fault.tick - 1].gripper_grasp, static_cast<std::uint32_t>(kHeld));
+  const std::string error = rig.backend->lastError();
+  EXPECT_NE(error.find("the arm's motors were commanded zero torque and left motor mode; the "
+                       "gripper's motor (gripper motor 0x08 on can2) kept its safe state"),
+            std::string::npos)
+      << error;
+  EXPECT_EQ(error.find("stopped too"), std::string::npos) << error;
+  expectArmOffGripperOn(rig);
+  // A second after the fault: the motor still gets the force times the lever, the fingers
+  // still squeeze the object with it and the loop reads it back.
+  const double count = quantum(-10.0, 10.0, kTorqueBits) / 0.02;
+  EXPECT_GT(rig.motors[7].commands, 1900u);  // one a tick, before and after the fault
+  EXPECT_NEAR(rig.motors[7].last_command.t, 0.02 * 40.0, 2 * count * 0.02);
+  EXPECT_NEAR(rig.closing_force, 40.0, 0.5 + count);
+  EXPECT_NEAR(rig.contact_force, 40.0, 0.5 + 2 * count);
+  EXPECT_NEAR(rig.snapshot_opening, 0.05, 0.5e-3);
+  for (std::size_t k = fault.tick + 20; k < 2000; ++k) {
+    ASSERT_TRUE(records[k].flags & loop::kLoopFlagFault) << k;
+    ASSERT_NEAR(records[k].gripper_force, 40.0, 0.5 + 2 * count) << k;
+    ASSERT_NEAR(records[k].gripper_opening, 0.05, 0.5e-3) << k;
+  }
+  // The run's end stops every motor, the gripper's too.
+  EXPECT_FALSE(rig.backend->can().gripperHeldAfterFault());
+  expectAllMotorsOff(rig);
+}
+
+INSTANTIATE_TEST_SUITE_P(SilentOrOverCurrentMotorAnyArmSafeState, CanGripperAfterAnArmFault,
+                         ::testing::Combine(::testing::Values(ArmFault{"silent", true},
+                                                              ArmFault{"overcurrent", false}),
+                                            ::testing::Values(loop::SafeState::kJointDamping,
+                                                              loop::SafeState::kZeroTorque)),
+                         [](const auto& info) {
+                           return std::string(std::get<0>(info.param).name) +
+                                  (std::get<1>(info.param) == loop::SafeState::kZeroTorque
+                                       ? "ZeroTorque"
+                                       : "JointDamping");
+                         });
+
+// The robot preset says otherwise: relax lets the object go (zero force, the motor still in
+// motor mode), open opens at the continuous force.
+TEST(CanGripperLoop, AfterAnArmFaultTheGrippersSafeStateIsThePresets) {
+  for (const loop::GripperSafeState safe :
+       {loop::GripperSafeState::kRelax, loop::GripperSafeState::kOpen}) {
+    SCOPED_TRACE(loop::gripperSafeStateName(safe));
+    test::FingerPlant fingers;
+    fingers.object = true;
+    // A drive's drag: opening at 70 N the fingers move at 0.35 m/s, within what the motor's
+    // reply can say (30 rad/s x 0.02 m/rad); an undamped 0.2 kg would outrun it, and its
+    // replies would be refused as position jumps.
+    fingers.damping = 200.0;
+    Rig rig(armFaultAtOneSecond({"silent", true}), &fingers);
+    rig.loop_config.log_capacity = kPacedLog;
+    rig.loop_config.safety.gripper_safe_state = safe;
+    const std::vector<loop::TickRecord> records = rig.run(2200, {0.0, 0.0, 40.0}, 2000);
+    ASSERT_TRUE(rig.statistics.faulted());
+    expectArmOffGripperOn(rig);
+    const double count = quantum(-10.0, 10.0, kTorqueBits) / 0.02;
+    if (safe == loop::GripperSafeState::kRelax) {
+      EXPECT_NEAR(rig.motors[7].last_command.t, 0.0, count * 0.02);
+      EXPECT_NEAR(rig.closing_force, 0.0, count);
+      EXPECT_NEAR(rig.contact_force, 0.0, count);  // nothing squeezes the object any more
+    } else {
+      EXPECT_NEAR(rig.motors[7].last_command.t, -0.02 * 70.0, 2 * count * 0.02);
+      EXPECT_NEAR(rig.snapshot_opening, 0.08, 1e-3);  // opened to the stop
+    }
+  }
+}
+
+// The gripper's motor spared by the arm's fault, then silent too: after its own miss run it
+// is stopped as well, and the error says so.
+TEST(CanGripperLoop, ASparedGripperMotorThatFailsInTurnIsStoppedToo) {
+  FaultInjection faults;
+  faults.silence_after = 1.0;  // every motor
+  test::FingerPlant fingers;
+  fingers.object = true;
+  Rig rig(faults, &fingers);
+  rig.loop_config.log_capacity = kPacedLog;
+  const std::vector<loop::TickRecord> records = rig.run(1500, {0.0, 0.0, 40.0}, 1400);
+  ASSERT_TRUE(rig.statistics.faulted());
+  EXPECT_LT(rig.backend->can().faultJoint(), 7);  // an arm motor's run ended first
+  EXPECT_FALSE(rig.gripper_held);
+  ASSERT_EQ(rig.motors.size(), 8u);
+  EXPECT_FALSE(rig.motors[7].enabled);
+  EXPECT_GE(rig.motors[7].exit, 2u);
+  // Its last commands came a few ticks after the fault, not to the snapshot.
+  EXPECT_LT(rig.motors[7].commands, 1030u);
+  const std::string error = rig.backend->lastError();
+  EXPECT_NE(error.find("kept its safe state (gripper: safe_state), then missed its replies and "
+                       "was stopped too"),
+            std::string::npos)
+      << error;
   expectAllMotorsOff(rig);
 }
 

@@ -16,6 +16,13 @@
 // same miss counting and error handling; a fault of it stops every motor): its command is
 // the finger force of commandGripper() as feed-forward torque (kp = kd = 0), its reply gives
 // state.gripper. Motor indices: the joints 0 .. dof() - 1, the gripper's motor dof().
+//
+// A fault that is not the gripper's (an arm motor silent or in error, a non-finite joint
+// torque, another bus failing) stops the arm's motors only: the gripper's motor stays in
+// motor mode and write() goes on sending it the force the loop's safe state gives it (the
+// robot preset's gripper: safe_state; by default the force it had, so a held object stays
+// held). Its replies are still awaited and checked as before, and a miss run or an error of
+// it then stops it too. stop() stops every motor.
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -90,6 +97,9 @@ class CanBackend final : public loop::Backend {
   CanFault fault() const { return fault_.load(std::memory_order_acquire); }
   // The motor that faulted (a joint's index, dof() for the gripper's motor), or -1.
   int faultJoint() const { return fault_joint_; }
+  // After a fault that was not the gripper's: its motor is still commanded (false once it
+  // missed its replies or reported an error too, and when there is no gripper or no fault).
+  bool gripperHeldAfterFault() const { return gripper_held_.load(std::memory_order_acquire); }
   // Counts of all motors as text: "fr3_joint1: 1000 replies, 3 missing, ...", one per line
   // (the gripper's motor last).
   std::string statisticsReport() const;
@@ -120,10 +130,17 @@ class CanBackend final : public loop::Backend {
   void handleFrame(int bus, const can_frame& frame, double now) noexcept;
   void drain() noexcept;
   bool anyAwaiting() const noexcept;
-  void sendToAll(const FrameData& data) noexcept;
-  void sendZeroTorque() noexcept;
-  void enterSafeState() noexcept;
+  // Zero torque, then exit motor mode: to every motor, or to the arm's alone.
+  void enterSafeState(bool keep_gripper = false) noexcept;
   void raiseFault(CanFault fault, int joint, std::uint8_t status, int error) noexcept;
+  // The gripper's motor past an arm fault: whether a fault leaves it commanded, its tick
+  // (replies awaited, then its force sent), and its own stop when it fails in turn.
+  bool faultSparesGripper(CanFault fault, int joint) const noexcept;
+  void awaitHeldGripper() noexcept;
+  void drainHeldGripperBus() noexcept;
+  void commandHeldGripper() noexcept;
+  void releaseGripper(CanFault fault, std::uint8_t status) noexcept;
+  std::string grippersSafeState() const;  // lastError()'s words on it
   loop::BackendStatus faultStatus() const noexcept;
   void fillState(loop::BackendState& state) const noexcept;
   void countMiss(int joint) noexcept;
@@ -159,6 +176,11 @@ class CanBackend final : public loop::Backend {
   std::uint8_t fault_status_ = 0;
   int fault_errno_ = 0;
   std::uint64_t fault_tick_ = 0;
+  bool gripper_spared_ = false;            // the fault left the gripper's motor commanded
+  std::atomic<bool> gripper_held_{false};  // see gripperHeldAfterFault()
+  // The gripper's own failure after it was spared (kNone: none), for lastError().
+  std::atomic<CanFault> gripper_release_{CanFault::kNone};
+  std::uint8_t gripper_release_status_ = 0;
 };
 
 // The backend on real SocketCAN interfaces.
