@@ -110,5 +110,55 @@ TEST(CanNoAllocation, TheLoopWithTheGripperMotorAllocatesNothing) {
   EXPECT_EQ(crisp::test::countedAllocations() - before, 0);
 }
 
+// An arm motor's fault while the gripper holds an object: the gripper's motor is commanded on
+// past the fault (its replies awaited and checked), then falls silent itself and is stopped.
+TEST(CanNoAllocation, TheGripperHeldPastAnArmFaultAllocatesNothing) {
+  const Model model = test::loadFr3();
+  const CanConfig config = test::testArmConfig();
+  FaultInjection faults;
+  faults.error = parseMotorError("4:2@2.0", config);  // fr3_joint4 (AK80-64): over-current
+  faults.joint = 7;                                   // the gripper's motor, silent from 3 s
+  faults.silence_after = 3.0;
+  test::FingerPlant fingers;
+  fingers.object = true;
+  auto probe = std::make_shared<test::FingerProbe>();
+  auto backend = makeEmulatedCanBackend(
+      config, std::make_unique<test::FingeredArmPlant>(test::testArmPlant(), fingers, probe),
+      faults, true);
+  loop::BackendState initial;
+  initial.q = test::testArmHome();
+  initial.qd = VectorX::Zero(7);
+  backend->configure(initial);
+  backend->activate();
+  test::FakeLaw law(7, 1000);
+  loop::LoopConfig lc;
+  lc.max_ticks = 4000;
+  lc.safety.safe_damping = VectorX::Constant(7, 10.0);
+  lc.log_capacity = 1024;  // nobody drains: the ring fills and counts drops
+  control::GripperParameters gripper;
+  lc.gripper = gripper;
+  lc.on_ticks_begin = crisp::test::beginCountingOnThisThread;
+  lc.on_ticks_end = crisp::test::endCountingOnThisThread;
+  loop::ControlLoop loop(model, *backend, law, lc);
+  loop::TargetPublisher targets = loop.claimTargets("test", loop::TargetKind::kGripper);
+  ASSERT_TRUE(targets.publishGripper({0.0, 0.0, 40.0}));  // close on the object
+  const long before = crisp::test::countedAllocations();
+  loop.start();
+  bool held_after_fault = false;
+  while (loop.running()) {
+    held_after_fault = held_after_fault || backend->can().gripperHeldAfterFault();
+    std::this_thread::yield();
+  }
+  loop.join();
+  EXPECT_EQ(crisp::test::countedAllocations() - before, 0);
+  ASSERT_TRUE(loop.statistics().faulted());
+  EXPECT_EQ(loop.statistics().faults[0].reason, loop::FaultReason::kBackendError);
+  EXPECT_TRUE(held_after_fault);
+  EXPECT_NE(backend->lastError().find("then missed its replies and was stopped too"),
+            std::string::npos)
+      << backend->lastError();
+  EXPECT_GT(backend->can().statistics(7).replies, 2500u);  // answered past the arm's fault
+}
+
 }  // namespace
 }  // namespace crisp::can
