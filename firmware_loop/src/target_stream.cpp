@@ -434,9 +434,12 @@ void TargetStream::run() {
   std::string pending;
   char chunk[4096];
   int line_number = 0;
-  while (!stop_.load(std::memory_order_acquire)) {
+  // Once stopped, one last look without waiting: what was already waiting when the run ended
+  // (a --fast run may end before its first read) is still checked, so a bad line fails it.
+  for (bool last = false; !last;) {
+    last = stop_.load(std::memory_order_acquire);
     pollfd descriptor{fd_, POLLIN, 0};
-    const int ready = poll(&descriptor, 1, 100);
+    const int ready = poll(&descriptor, 1, last ? 0 : 100);
     if (ready < 0 && errno != EINTR) break;
     if (ready <= 0) continue;
     const ssize_t got = read(fd_, chunk, sizeof chunk);

@@ -33,7 +33,10 @@ bool ddsAvailable() {
 }
 
 bool RunReport::failed() const {
-  return (statistics != nullptr && statistics->faulted()) || !log_error.empty() || recording_failed;
+  // An invalid input line fails the run even when it was read after the loop had ended (a
+  // --fast run outruns its stream): the loop had no tick left to fault at.
+  return (statistics != nullptr && statistics->faulted()) || !log_error.empty() ||
+         recording_failed || !input_error.empty();
 }
 
 // What the session owns besides the loop, in the order it is made.

@@ -308,6 +308,42 @@ TEST(RunCli, NaNOnStdinGoesToTheSafeStateAndFails) {
   EXPECT_EQ(r["stopped_by"], "fault");
 }
 
+// Bad gripper targets on stdin, each an invalid line naming the field and the bound: the run
+// fails, also when --fast ends the loop before the line is read (the loop then has no tick
+// left to fault at, and the exit status is the input's).
+TEST(RunCli, ABadGripperLineFailsTheRunHoweverSoonTheLoopEnds) {
+  const std::vector<std::pair<std::string, std::string>> lines = {
+      {R"({"gripper": 1.5})", "gripper value 1.5 is outside [0, 1] (0 closed, 1 open)"},
+      {R"({"gripper": -0.1})", "gripper value -0.1 is outside [0, 1]"},
+      {R"({"gripper": {"opening": 0.2}})",
+       "gripper opening 0.2 m is outside the gripper's range [0, 0.08] m"},
+      {R"({"gripper": {"opening": 0.04, "force": 1e308}})", "gripper force 1e+308 N is outside"},
+      {R"({"gripper": {"opening": 0.04, "speed": -1}})", "gripper speed -1 m/s is outside"},
+      {R"({"gripper": NaN})", "NaN and Inf are not JSON numbers"},
+      {R"({"gripper": "0.5"})", "\"gripper\" must be a number"},
+      {R"({"gripper": {"speed": 0.05}})", "give \"value\" (0 closed, 1 open) or \"opening\""},
+  };
+  for (const double duration : {0.005, 1.0}) {
+    for (const auto& [line, message] : lines) {
+      const nlohmann::json r =
+          runJson("run --robot fr3 --targets - --fast --duration " + std::to_string(duration), 1,
+                  line + "\n");
+      ASSERT_TRUE(r.contains("input_error")) << line << ": " << r.dump();
+      EXPECT_NE(r["input_error"].get<std::string>().find("stdin:1: "), std::string::npos) << line;
+      EXPECT_NE(r["input_error"].get<std::string>().find(message), std::string::npos)
+          << line << ": " << r["input_error"];
+    }
+  }
+  // A robot without a gripper: any gripper target is an invalid line.
+  const nlohmann::json r =
+      runJson("run --robot fr3_flange --targets - --duration 0.5", 1, "{\"gripper\": 0.5}\n");
+  EXPECT_NE(r["input_error"].get<std::string>().find("this robot has no gripper"),
+            std::string::npos)
+      << r["input_error"];
+  ASSERT_EQ(r["faults"].size(), 1u);
+  EXPECT_EQ(r["faults"][0]["reason"], "external");
+}
+
 // Issue 18: lifting the controller's limits, then a 1e6 N wrench, used to command 9.4 MNm
 // in steps of 210,412 Nm per tick. Now the change is refused (said on stderr, counted), the
 // wrench is an invalid line (the safe state), and no torque written leaves the hard layer:

@@ -132,7 +132,7 @@ struct RunReport {
   // With a gripper: the last tick's record (its gripper_* fields), for the summary.
   std::optional<loop::TickRecord> gripper;
 
-  bool failed() const;  // a fault, a lost log or a lost episode
+  bool failed() const;  // a fault, a lost log or episode, an invalid input line
 };
 
 class RunSession {
