@@ -39,15 +39,18 @@ set(CRISP_FUZZ_SOURCES_log_csv ${CMAKE_SOURCE_DIR}/identify/src/joint_log.cpp)
 set(CRISP_FUZZ_INCLUDES_log_csv ${CMAKE_SOURCE_DIR}/identify/include)
 set(CRISP_FUZZ_LIBRARIES_log_csv crisp::core fmt::fmt)
 set(CRISP_FUZZ_LIBRARIES_target_csv crisp::loop)
-set(CRISP_FUZZ_LIBRARIES_target_jsonl crisp::loop crisp::presets)
+# The robot preset's gripper block read by the session's reader alone (the rest of the
+# session, MuJoCo and the recorders, is not what these targets are about): fr3_gripper.hpp.
+set(CRISP_FUZZ_GRIPPER_SOURCES ${CMAKE_SOURCE_DIR}/session/src/gripper_description.cpp)
+set(CRISP_FUZZ_GRIPPER_INCLUDES ${CMAKE_SOURCE_DIR}/session/include ${CMAKE_SOURCE_DIR}/session/src)
+set(CRISP_FUZZ_SOURCES_target_jsonl ${CRISP_FUZZ_GRIPPER_SOURCES})
+set(CRISP_FUZZ_INCLUDES_target_jsonl ${CRISP_FUZZ_GRIPPER_INCLUDES})
+set(CRISP_FUZZ_LIBRARIES_target_jsonl crisp::loop crisp::presets yaml-cpp fmt::fmt)
 set(CRISP_FUZZ_LIBRARIES_can_reply crisp::can)
 if(TARGET crisp_dds)
   list(APPEND CRISP_FUZZ_TARGETS dds_target)
-  # The robot preset's gripper block read by the session's reader alone (the rest of the
-  # session, MuJoCo and the recorders, is not what this target is about).
-  set(CRISP_FUZZ_SOURCES_dds_target ${CMAKE_SOURCE_DIR}/session/src/gripper_description.cpp)
-  set(CRISP_FUZZ_INCLUDES_dds_target ${CMAKE_SOURCE_DIR}/session/include
-                                     ${CMAKE_SOURCE_DIR}/session/src)
+  set(CRISP_FUZZ_SOURCES_dds_target ${CRISP_FUZZ_GRIPPER_SOURCES})
+  set(CRISP_FUZZ_INCLUDES_dds_target ${CRISP_FUZZ_GRIPPER_INCLUDES})
   set(CRISP_FUZZ_LIBRARIES_dds_target crisp::dds yaml-cpp fmt::fmt)
 endif()
 

@@ -20,8 +20,6 @@
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "crisp/dds/gripper_wire.hpp"
 #include "crisp/dds/message_types.hpp"
 #include "crisp/dds/ros_values.hpp"
@@ -29,7 +27,7 @@
 #include "crisp/loop/backend.hpp"
 #include "crisp/loop/control_law.hpp"
 #include "crisp/loop/control_loop.hpp"
-#include "crisp/session/gripper_description.hpp"
+#include "fr3_gripper.hpp"
 #include "fuzz_support.hpp"
 #include "idle_loop.hpp"
 
@@ -179,22 +177,12 @@ void stiffness(crisp::fuzz::ByteReader& in, Arena& arena, crisp::loop::TargetPub
   CRISP_FUZZ_CHECK(targets.publishStiffness(target));
 }
 
-// The FR3's gripper, as its robot preset declares it.
-const crisp::control::GripperParameters& fr3Gripper() {
-  static const crisp::control::GripperParameters gripper = [] {
-    const std::string file = std::string(CRISP_DATA_DIR) + "/robots/fr3/fr3.yaml";
-    return crisp::session::parseGripperDescription(YAML::LoadFile(file)["gripper"], file)
-        .parameters;
-  }();
-  return gripper;
-}
-
 // Whatever the check admits is a command within the gripper's figures (what the loop's
 // clamps then leave as it is), and a refusal says why.
 void gripper(crisp::fuzz::ByteReader& in, Arena& arena, crisp::loop::TargetPublisher& targets) {
   Float64MultiArrayMsg message{};
   multiArray(in, arena, message);
-  const crisp::control::GripperParameters& p = fr3Gripper();
+  const crisp::control::GripperParameters& p = crisp::fuzz::fr3Gripper();
   crisp::control::GripperCommand command;
   std::string problem;
   const InvalidReason reason = gripperTarget(toValue(message), p, command, problem);
@@ -214,7 +202,8 @@ void gripper(crisp::fuzz::ByteReader& in, Arena& arena, crisp::loop::TargetPubli
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static auto* fixture = new crisp::fuzz::IdleLoop(
-      crisp::fuzz::fr3Model(), fr3Gripper());  // never destroyed: no thread to join at exit
+      crisp::fuzz::fr3Model(),
+      crisp::fuzz::fr3Gripper());  // never destroyed: no thread to join at exit
   static auto* targets = new crisp::loop::TargetPublisher(
       fixture->loop.claimTargets("fuzz", crisp::loop::TargetKinds::all()));
   crisp::fuzz::ByteReader in(data, size);

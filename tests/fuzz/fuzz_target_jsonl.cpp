@@ -1,5 +1,6 @@
 // The newline-delimited JSON targets of `crisp run --targets -` (TargetStream::handleLine),
-// for the FR3, with the parameter setter of crisp run (presets::setParameter on a copy of
+// for the FR3 with its gripper (so gripper lines are checked against the Franka Hand's
+// figures), with the parameter setter of crisp run (presets::setParameter on a copy of
 // the preset): every line is handled as the reader thread does (CR stripped, blank lines
 // skipped) until the first error, which must name the source and the line.
 #include <cstdint>
@@ -12,6 +13,7 @@
 #include "crisp/loop/control_loop.hpp"
 #include "crisp/loop/target_stream.hpp"
 #include "crisp/presets/presets.hpp"
+#include "fr3_gripper.hpp"
 #include "fuzz_support.hpp"
 #include "idle_loop.hpp"
 
@@ -23,7 +25,7 @@ struct Stream {
       : base(crisp::presets::loadRobotPreset(std::string(CRISP_DATA_DIR) + "/robots/fr3",
                                              "cartesian_impedance", crisp::fuzz::fr3Model())),
         live(base),
-        idle(crisp::fuzz::fr3Model()),
+        idle(crisp::fuzz::fr3Model(), crisp::fuzz::fr3Gripper()),
         parameters(idle.loop.claimParameters("fuzz parameters")),
         stream(-1, "stdin", idle.loop,
                [this](const crisp::loop::TargetStream::ParameterChanges& changes) {
