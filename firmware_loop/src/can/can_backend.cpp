@@ -223,15 +223,9 @@ loop::BackendStatus CanBackend::read(loop::BackendState& state) noexcept {
       increment(counters_[j].missing);
       countMiss(j);
     }
-    // A fault above spared the gripper's motor: its reply is past the deadline too.
-    if (gripper_held_.load(std::memory_order_relaxed) && motors_[dof()].awaiting) {
-      motors_[dof()].awaiting = false;
-      increment(counters_[dof()].missing);
-      countMiss(dof());
-    }
-  } else if (gripper_held_.load(std::memory_order_relaxed)) {
-    awaitHeldGripper();
   }
+  // After a fault that spared the gripper's motor (also one raised just above): its reply.
+  if (gripper_held_.load(std::memory_order_relaxed)) awaitHeldGripper();
   fillState(state);
   return fault() == CanFault::kNone ? loop::BackendStatus::kOk : faultStatus();
 }
