@@ -51,7 +51,9 @@ inline loop::LoopConfig idleConfig(const std::optional<control::GripperParameter
 struct IdleLoop {
   explicit IdleLoop(const Model& model,
                     const std::optional<control::GripperParameters>& gripper = std::nullopt)
-      : backend(gripper.has_value()), config(idleConfig(gripper)), loop(model, backend, law, config) {}
+      : backend(gripper.has_value()),
+        config(idleConfig(gripper)),
+        loop(model, backend, law, config) {}
   IdleBackend backend;
   IdleLaw law;
   loop::LoopConfig config;

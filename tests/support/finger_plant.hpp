@@ -8,17 +8,17 @@
 namespace crisp::test {
 
 struct FingerPlant {
-  double mass = 0.2;        // kg, on the opening
-  double x = 0.08;          // opening (m)
-  double v = 0.0;           // its rate (m/s)
-  double x_min = 0.0;       // hard stops (m)
+  double mass = 0.2;   // kg, on the opening
+  double x = 0.08;     // opening (m)
+  double v = 0.0;      // its rate (m/s)
+  double x_min = 0.0;  // hard stops (m)
   double x_max = 0.08;
-  bool object = false;      // an object between the fingers
+  bool object = false;  // an object between the fingers
   double object_width = 0.05;
-  double contact_k = 2e5;   // N/m: a firm object (40 N squeeze: 0.2 mm)
-  double contact_d = 200;   // N s/m
-  double contact_force = 0; // N, the last substep's
-  double damping = 0;       // N s/m on the opening's rate (a drive's drag; 0: none)
+  double contact_k = 2e5;    // N/m: a firm object (40 N squeeze: 0.2 mm)
+  double contact_d = 200;    // N s/m
+  double contact_force = 0;  // N, the last substep's
+  double damping = 0;        // N s/m on the opening's rate (a drive's drag; 0: none)
 
   // Advances dt under a closing force F (N, + closes).
   void step(double closing_force, double dt, int substeps = 10) {
