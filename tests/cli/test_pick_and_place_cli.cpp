@@ -83,6 +83,13 @@ TEST(PickAndPlaceCli, BenchGraspReportsItsKeys) {
   EXPECT_DOUBLE_EQ(j["success_rate"].get<double>(), 1.0);
   EXPECT_LT(j["slip_mm_max"].get<double>(), 1.0);
   ASSERT_EQ(j["per_trial"].size(), 2u);
+  // Each trial: the keys of crisp run's pick_and_place (one function builds both), and its own.
+  for (const char* key :
+       {"success", "held", "placed", "grasp", "lift_m", "slip_mm", "grasp_force_n", "place_error_m",
+        "final_height_m", "seed", "cube", "trial_s", "wall_s", "fault"})
+    EXPECT_TRUE(j["per_trial"][0].contains(key)) << key << " missing: " << j["per_trial"][0];
+  EXPECT_EQ(j["per_trial"][1]["seed"], 6);
+  EXPECT_TRUE(j["per_trial"][0]["fault"].is_null());
   // Two seeds, two cube poses.
   EXPECT_NE(j["per_trial"][0]["cube"]["x_m"], j["per_trial"][1]["cube"]["x_m"]);
   EXPECT_GT(j["trial_s"].get<double>(), 5.0);
