@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -300,13 +301,21 @@ void expectArmOffGripperOn(const Rig& rig) {
 // take its records, 64 at most ahead.
 constexpr std::size_t kPacedLog = 64;
 
-class CanGripperAfterAnArmFault
-    : public ::testing::TestWithParam<std::tuple<ArmFault, loop::SafeState>> {};
+// A fault and the arm's safe state; printed by its name (the test's name ends with it).
+struct ArmFaultCase {
+  const char* name;
+  ArmFault fault;
+  loop::SafeState arm_safe_state;
+};
+void PrintTo(const ArmFaultCase& c, std::ostream* os) { *os << c.name; }
+
+class CanGripperAfterAnArmFault : public ::testing::TestWithParam<ArmFaultCase> {};
 
 // The default gripper safe state, hold: the fingers go on squeezing with the force they had,
 // for the second after the fault, whether the arm's safe state damps or lets go.
 TEST_P(CanGripperAfterAnArmFault, TheGripperHoldsItsForce) {
-  const auto [kind, arm_safe_state] = GetParam();
+  const ArmFault kind = GetParam().fault;
+  const loop::SafeState arm_safe_state = GetParam().arm_safe_state;
   test::FingerPlant fingers;
   fingers.object = true;
   Rig rig(armFaultAtOneSecond(kind), &fingers);
@@ -352,17 +361,16 @@ TEST_P(CanGripperAfterAnArmFault, TheGripperHoldsItsForce) {
   expectAllMotorsOff(rig);
 }
 
-INSTANTIATE_TEST_SUITE_P(SilentOrOverCurrentMotorAnyArmSafeState, CanGripperAfterAnArmFault,
-                         ::testing::Combine(::testing::Values(ArmFault{"silent", true},
-                                                              ArmFault{"overcurrent", false}),
-                                            ::testing::Values(loop::SafeState::kJointDamping,
-                                                              loop::SafeState::kZeroTorque)),
-                         [](const auto& info) {
-                           return std::string(std::get<0>(info.param).name) +
-                                  (std::get<1>(info.param) == loop::SafeState::kZeroTorque
-                                       ? "ZeroTorque"
-                                       : "JointDamping");
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    SilentOrOverCurrentMotorAnyArmSafeState, CanGripperAfterAnArmFault,
+    ::testing::Values(
+        ArmFaultCase{"silentJointDamping", {"silent", true}, loop::SafeState::kJointDamping},
+        ArmFaultCase{"silentZeroTorque", {"silent", true}, loop::SafeState::kZeroTorque},
+        ArmFaultCase{
+            "overcurrentJointDamping", {"overcurrent", false}, loop::SafeState::kJointDamping},
+        ArmFaultCase{
+            "overcurrentZeroTorque", {"overcurrent", false}, loop::SafeState::kZeroTorque}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 // The robot preset says otherwise: relax lets the object go (zero force, the motor still in
 // motor mode), open opens at the continuous force.
