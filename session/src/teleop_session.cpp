@@ -244,9 +244,9 @@ TeleopSession::TeleopSession(const TeleopConfig& config) : parts_(std::make_uniq
                                          follower_loop->requestStop();
                                        });
   if (p.ring)
-    p.writer = std::make_unique<teleop::RecordWriter>(c.record_path, leader.model->dof(),
-                                                      follower.model->dof(), *p.ring,
-                                                      c.plot_path.empty() ? 0 : kPlotEvery);
+    p.writer = std::make_unique<teleop::RecordWriter>(
+        c.record_path, leader.model->dof(), follower.model->dof(),
+        p.follower_loop->gripper().has_value(), *p.ring, c.plot_path.empty() ? 0 : kPlotEvery);
 }
 
 TeleopSession::~TeleopSession() {

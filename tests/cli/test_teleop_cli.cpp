@@ -120,12 +120,44 @@ TEST(TeleopCli, FollowerTracksTheLeaderAt30HzAndAtEveryTick) {
 // follower's cube, triggers, lifts, carries and releases. The follower's hand closes on the
 // cube and holds it with the continuous grasp force through the carry.
 TEST(TeleopCli, TheFollowerPicksTheCubeTheOperatorReachesFor) {
-  const nlohmann::json j =
-      teleop("fr3:sim fr3:sim --scene table-cube --operator pick-place --duration 14");
+  const std::string path = tempPath("crisp_teleop_pick");
+  const nlohmann::json j = teleop(
+      "fr3:sim fr3:sim --scene table-cube --operator pick-place --duration 14 --record " + path);
   EXPECT_TRUE(j["faults"].empty());
   const nlohmann::json& g = j["gripper"];
   EXPECT_GE(g["follower_grasp_force_max_n"].get<double>(), 60.0);  // 70 N continuous
-  EXPECT_GE(g["follower_held_s"].get<double>(), 1.5);               // lifted and carried
+  EXPECT_GE(g["follower_held_s"].get<double>(), 1.5);              // lifted and carried
+  // The recording's follower gripper columns say the same, row by row (leader ticks).
+  const auto record = readRecord(path);
+  const std::vector<double>& grasp = record.at("follower_gripper_grasp");
+  const std::vector<double>& force = record.at("follower_gripper_force");
+  const std::vector<double>& opening = record.at("follower_gripper_opening");
+  const std::vector<double>& target = record.at("follower_gripper_target");
+  ASSERT_EQ(grasp.size(), record.at("t").size());
+  std::size_t held = 0;
+  double force_max = 0.0;
+  for (std::size_t k = 0; k < grasp.size(); ++k) {
+    force_max = std::max(force_max, force[k]);
+    if (grasp[k] != 3.0) continue;  // control::GraspState kHeld
+    ++held;
+    EXPECT_GT(opening[k], 0.045) << k;  // the 5 cm cube between the fingers
+    EXPECT_LT(target[k], opening[k]) << k;
+  }
+  EXPECT_NEAR(static_cast<double>(held) * 1e-3, g["follower_held_s"].get<double>(), 0.05);
+  EXPECT_NEAR(force_max, g["follower_grasp_force_max_n"].get<double>(), 1.0);
+  EXPECT_NEAR(opening.front(), 0.08, 1e-3);  // open before the follower's first tick
+  std::filesystem::remove(path);
+}
+
+// A follower without a gripper: its recording has no gripper columns.
+TEST(TeleopCli, ARecordingOfAFollowerWithoutAGripperHasNoGripperColumns) {
+  const std::string path = tempPath("crisp_teleop_flange");
+  teleop("fr3_flange:sim fr3_flange:sim --duration 0.5 --record " + path);
+  const auto record = readRecord(path);
+  EXPECT_TRUE(record.count("follower_flags"));
+  for (const auto& [name, values] : record)
+    EXPECT_EQ(name.find("gripper"), std::string::npos) << name;
+  std::filesystem::remove(path);
 }
 
 // SIGINT in the middle of the operator's circle, in real time: both arms in the safe state's

@@ -8,14 +8,15 @@
 namespace crisp::teleop {
 
 RecordWriter::RecordWriter(const std::string& path, int leader_dof, int follower_dof,
-                           loop::SpscRing<TeleopRecord>& ring, int keep_every)
+                           bool follower_gripper, loop::SpscRing<TeleopRecord>& ring,
+                           int keep_every)
     : path_(path), ring_(ring), keep_every_(keep_every) {
   if (path.empty()) return;
   file_ = std::fopen(path.c_str(), "w");
   if (file_ == nullptr)
     throw std::runtime_error("cannot write the recording " + path + ": " + std::strerror(errno));
   std::string header;
-  for (const std::string& column : recordColumns(leader_dof, follower_dof))
+  for (const std::string& column : recordColumns(leader_dof, follower_dof, follower_gripper))
     header += (header.empty() ? "" : ",") + column;
   header += "\n";
   write_failed_ = std::fputs(header.c_str(), file_) < 0;

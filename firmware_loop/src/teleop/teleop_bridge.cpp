@@ -315,6 +315,16 @@ void TeleopBridge::record(double t, const VectorX& tau, std::uint64_t follower_t
   r.follower_dof = m;
   r.leader_flags = leader_record_.flags;
   r.follower_flags = follower_record_.flags;
+  r.follower_gripper = follower_loop_ != nullptr && follower_loop_->gripper().has_value();
+  r.follower_gripper_opening = follower_record_.gripper_opening;
+  r.follower_gripper_target = follower_record_.gripper_target;
+  r.follower_gripper_force = follower_record_.gripper_force;
+  r.follower_gripper_grasp = follower_record_.gripper_grasp;
+  if (r.follower_gripper && follower_ticks == 0) {  // before its first tick: where it starts
+    r.follower_gripper_opening = r.follower_gripper_target =
+        follower_loop_->initialState().gripper.opening;
+    r.follower_gripper_force = 0.0;
+  }
   for (int i = 0; i < n; ++i) {
     r.leader_q[i] = leader_q_[i];
     r.leader_qd[i] = leader_qd_[i];

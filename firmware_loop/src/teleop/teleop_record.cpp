@@ -25,7 +25,7 @@ void appendNumbers(const double* values, int n, std::string& out) {
 
 }  // namespace
 
-std::vector<std::string> recordColumns(int leader_dof, int follower_dof) {
+std::vector<std::string> recordColumns(int leader_dof, int follower_dof, bool follower_gripper) {
   std::vector<std::string> columns{"t"};
   addNumbered(columns, "leader_q", leader_dof);
   addNumbered(columns, "leader_qd", leader_dof);
@@ -42,6 +42,10 @@ std::vector<std::string> recordColumns(int leader_dof, int follower_dof) {
   addWrench(columns, "follower");
   columns.push_back("leader_flags");
   columns.push_back("follower_flags");
+  if (follower_gripper)
+    for (const char* name : {"follower_gripper_opening", "follower_gripper_target",
+                             "follower_gripper_force", "follower_gripper_grasp"})
+      columns.push_back(name);
   return columns;
 }
 
@@ -63,7 +67,11 @@ void appendRecordRow(const TeleopRecord& r, std::string& out) {
   appendNumbers(r.follower_position, 3, out);
   appendNumbers(r.follower_quaternion, 4, out);
   appendNumbers(r.follower_wrench, 6, out);
-  fmt::format_to(std::back_inserter(out), ",{},{}\n", r.leader_flags, r.follower_flags);
+  fmt::format_to(std::back_inserter(out), ",{},{}", r.leader_flags, r.follower_flags);
+  if (r.follower_gripper)
+    fmt::format_to(std::back_inserter(out), ",{},{},{},{}", r.follower_gripper_opening,
+                   r.follower_gripper_target, r.follower_gripper_force, r.follower_gripper_grasp);
+  out += '\n';
 }
 
 }  // namespace crisp::teleop

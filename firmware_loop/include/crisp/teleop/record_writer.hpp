@@ -17,7 +17,8 @@ class RecordWriter {
  public:
   // Creates the file and writes the header (path empty: no file); throws std::runtime_error
   // naming the file. keep_every > 0: kept() holds every keep_every-th record.
-  RecordWriter(const std::string& path, int leader_dof, int follower_dof,
+  // follower_gripper: the follower has a gripper (its columns in the header).
+  RecordWriter(const std::string& path, int leader_dof, int follower_dof, bool follower_gripper,
                loop::SpscRing<TeleopRecord>& ring, int keep_every = 0);
   ~RecordWriter();
   RecordWriter(const RecordWriter&) = delete;
