@@ -54,6 +54,14 @@ double logValue(const TickRecord& r, LogField field, int joint) noexcept {
       return r.wakeup_latency_us;
     case LogField::kComputeUs:
       return r.compute_us;
+    case LogField::kGripperOpening:
+      return r.gripper_opening;
+    case LogField::kGripperTarget:
+      return r.gripper_target;
+    case LogField::kGripperForce:
+      return r.gripper_force;
+    case LogField::kGripperGrasp:
+      return static_cast<double>(r.gripper_grasp);
   }
   return 0.0;
 }

@@ -31,14 +31,16 @@ void appendField(std::string& out, T value, bool comma) {
 void appendValue(const TickRecord& r, LogField field, int joint, std::string& out, bool comma) {
   if (field == LogField::kFlags) return appendField(out, r.flags, comma);
   if (field == LogField::kTick) return appendField(out, r.tick, comma);
+  if (field == LogField::kGripperGrasp) return appendField(out, r.gripper_grasp, comma);
   appendField(out, logValue(r, field, joint), comma);
 }
 
 }  // namespace
 
-void appendLogRow(const TickRecord& r, int n, std::string& out) {
+void appendLogRow(const TickRecord& r, int n, std::string& out, bool gripper) {
   bool comma = false;
   for (const LogColumn& column : kLogColumns) {
+    if (column.gripper_only && !gripper) continue;
     for (int j = 0; j < (column.per_joint ? n : 1); ++j) {
       appendValue(r, column.field, j, out, comma);
       comma = true;
@@ -47,15 +49,15 @@ void appendLogRow(const TickRecord& r, int n, std::string& out) {
   out += '\n';
 }
 
-LogWriter::LogWriter(const std::string& path, int dof, SpscRing<TickRecord>& ring,
+LogWriter::LogWriter(const std::string& path, int dof, bool gripper, SpscRing<TickRecord>& ring,
                      std::function<void()> on_failure)
-    : path_(path), dof_(dof), ring_(ring), on_failure_(std::move(on_failure)) {
+    : path_(path), dof_(dof), gripper_(gripper), ring_(ring), on_failure_(std::move(on_failure)) {
   file_ = std::fopen(path.c_str(), "w");
   if (file_ == nullptr)
     throw std::runtime_error("cannot write the log " + path + ": " + std::strerror(errno));
   // Unbuffered: buffer_ is the buffer, and fwrite's count is then what the file took.
   std::setvbuf(file_, nullptr, _IONBF, 0);
-  const std::vector<std::string> columns = logColumnNames(dof);
+  const std::vector<std::string> columns = logColumnNames(dof, gripper);
   for (std::size_t i = 0; i < columns.size(); ++i) buffer_ += (i ? "," : "") + columns[i];
   buffer_ += "\n";
   // The header now, on the caller's thread: a log that takes nothing (/dev/full, a full disk)
@@ -86,7 +88,7 @@ void LogWriter::start() {
 void LogWriter::drain() {
   TickRecord record;
   while (ring_.pop(record)) {
-    appendLogRow(record, dof_, buffer_);
+    appendLogRow(record, dof_, buffer_, gripper_);
     if (buffer_.size() > (1u << 20)) flush();
   }
   flush();

@@ -34,7 +34,10 @@ bool ddsAvailable() {
 }
 
 bool RunReport::failed() const {
-  return (statistics != nullptr && statistics->faulted()) || !log_error.empty() || recording_failed;
+  // An invalid input line fails the run even when it was read after the loop had ended (a
+  // --fast run outruns its stream): the loop had no tick left to fault at.
+  return (statistics != nullptr && statistics->faulted()) || !log_error.empty() ||
+         recording_failed || !input_error.empty();
 }
 
 // What the session owns besides the loop, in the order it is made.
@@ -191,7 +194,7 @@ RunSession::RunSession(Rig& rig, const SessionConfig& config)
                                                    p.live->requests());
   if (!config_.log_path.empty())
     p.writer = std::make_unique<loop::LogWriter>(
-        config_.log_path, model.dof(), *loop_->logRing(),
+        config_.log_path, model.dof(), gripper.has_value(), *loop_->logRing(),
         [loop = loop_.get()] { loop->requestFault(loop::FaultReason::kLogWriteFailed); });
   p.recording = EpisodeRecording::open(
       config_.recording, *loop_,

@@ -155,7 +155,7 @@ void writeFrames(hid_t group, const ImageStream& stream, std::size_t frames,
 
 // The loop's every tick (control/<column>), one 1-D dataset per column of the log CSV under the
 // CSV's name, deflated in chunks of a few seconds.
-void writeControl(hid_t demo, const std::vector<loop::TickRecord>& rows, int dof,
+void writeControl(hid_t demo, const std::vector<loop::TickRecord>& rows, int dof, bool gripper,
                   std::uint64_t lost) {
   Handle group(H5Gcreate2(demo, "control", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
   check(group.ok(), "group control");
@@ -175,6 +175,7 @@ void writeControl(hid_t demo, const std::vector<loop::TickRecord>& rows, int dof
   std::vector<std::uint64_t> ticks(rows.size());
   std::vector<std::uint32_t> flags(rows.size());
   for (const LogColumn& column : kLogColumns) {
+    if (column.gripper_only && !gripper) continue;  // as the log CSV of a robot without one
     for (int j = 0; j < (column.per_joint ? dof : 1); ++j) {
       const std::string name = logColumnName(column.field, j);
       columns += (columns.empty() ? "" : ",") + name;
@@ -347,7 +348,7 @@ std::string EpisodeFile::writeDemo(const std::vector<Record>& samples,
         writeDouble(dataset.get(), "max_image_delay_s", stream.max_image_delay_s);
       }
     }
-    if (layout_.control) writeControl(d, control, layout_.dof, control_lost);
+    if (layout_.control) writeControl(d, control, layout_.dof, layout_.gripper, control_lost);
     const double span = layout_.gripper_opening_max - layout_.gripper_opening_min;
     const double closed = layout_.gripper_opening_min;
     writeMatrix(d, "actions", samples, layout_.gripper ? 8 : 7,
