@@ -20,6 +20,7 @@
 #include "crisp/session/spec_error.hpp"
 #ifdef CRISP_WITH_DDS
 #include "crisp/dds/robot_bridge.hpp"
+#include "crisp/session/camera_broadcast.hpp"
 #endif
 
 namespace crisp::session {
@@ -33,8 +34,10 @@ bool ddsAvailable() {
 }
 
 bool RunReport::failed() const {
+  // An invalid input line fails the run even when it was read after the loop had ended (a
+  // --fast run outruns its stream): the loop had no tick left to fault at.
   return (statistics != nullptr && statistics->faulted()) || !log_error.empty() ||
-         recording_failed || video_failed;
+         recording_failed || !input_error.empty() || video_failed;
 }
 
 // What the session owns besides the loop, in the order it is made.
@@ -45,6 +48,7 @@ struct RunSession::Parts {
   std::unique_ptr<loop::LogWriter> writer;
 #ifdef CRISP_WITH_DDS
   std::unique_ptr<dds::RobotBridge> bridge;
+  std::unique_ptr<CameraBroadcast> cameras;  // --dds --camera: on the bridge's participant
 #endif
   std::unique_ptr<EpisodeRecording> recording;
   std::unique_ptr<VideoRecording> video;  // --video
@@ -180,6 +184,15 @@ RunSession::RunSession(Rig& rig, const SessionConfig& config)
     bridge.parameter_requests = p.live->requests();
     if (rig.robot.gripper) bridge.gripper_joints = rig.robot.gripper->joints;
     p.bridge = std::make_unique<dds::RobotBridge>(*loop_, bridge);
+    const std::vector<CameraDescription> cameras =
+        chooseCameras(rig.robot.cameras, config_.recording.cameras, rig.robot.name);
+    if (!cameras.empty() && rig.plant == nullptr)
+      throw SpecError(
+          "--camera: cameras are rendered by the simulator (--backend sim); this run's backend "
+          "is " +
+          rig.driven().name());
+    if (!cameras.empty())
+      p.cameras = std::make_unique<CameraBroadcast>(*loop_, *rig.plant, *p.bridge, cameras);
   }
 #endif
   if (targets.stream)
@@ -187,13 +200,14 @@ RunSession::RunSession(Rig& rig, const SessionConfig& config)
                                                    p.live->requests());
   if (!config_.log_path.empty())
     p.writer = std::make_unique<loop::LogWriter>(
-        config_.log_path, model.dof(), *loop_->logRing(),
+        config_.log_path, model.dof(), gripper.has_value(), *loop_->logRing(),
         [loop = loop_.get()] { loop->requestFault(loop::FaultReason::kLogWriteFailed); });
   p.recording = EpisodeRecording::open(
       config_.recording, *loop_,
       {config_.command, rig.robot.name, rig.parameters.name, rig.driven().name(), rig.rate_hz,
        &rig.parameters.preset.parameters, &model, nlohmann::json::object(),
-       rig.plant != nullptr && rig.plant->sceneObjects().has_cube, rig.robot.cameras, rig.plant},
+       rig.plant != nullptr && rig.plant->sceneObjects().has_cube, rig.robot.cameras, rig.plant,
+       rig.free_running},
       targets.stream && targets.stream_fd == 0, [this] { loop_->requestStop(); });
   if (config_.video)
     p.video =
@@ -222,6 +236,7 @@ RunSession::~RunSession() {
   parts_->recording.reset();
   parts_->video.reset();
 #ifdef CRISP_WITH_DDS
+  parts_->cameras.reset();
   parts_->bridge.reset();
 #endif
   parts_->writer.reset();
@@ -246,6 +261,7 @@ loop::RealtimeReport RunSession::start() {
     if (stream_ && config_.targets.stream_fd >= 0) stream_->start();
 #ifdef CRISP_WITH_DDS
     if (p.bridge) p.bridge->start();
+    if (p.cameras) p.cameras->start();
 #endif
     if (p.recording) p.recording->start();
     if (p.view) p.view->start();
@@ -292,6 +308,7 @@ const RunReport& RunSession::finish() {
   if (report_) return *report_;
   Parts& p = *parts_;
 #ifdef CRISP_WITH_DDS
+  if (p.cameras) p.cameras->stop();
   if (p.bridge) p.bridge->stop();
 #endif
   loop_->join();
@@ -361,6 +378,7 @@ const RunReport& RunSession::finish() {
   if (const can::CanBackend* bus = findCanBackend(rig_.driven())) report.can = canReport(*bus);
 #ifdef CRISP_WITH_DDS
   if (p.bridge) report.dds = dds::toJson(p.bridge->statistics());
+  if (p.cameras) report.dds["cameras"] = p.cameras->statistics();
 #endif
   if (p.recording) {
     report.recording = p.recording->finish();

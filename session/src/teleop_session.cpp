@@ -242,7 +242,8 @@ TeleopSession::TeleopSession(const TeleopConfig& config) : parts_(std::make_uniq
                                          {"mode", c.joint_mode ? "joint" : "pose"}},
                                         false,
                                         follower.robot.cameras,
-                                        follower.plant},
+                                        follower.plant,
+                                        c.fast},
                                        false, [leader_loop, follower_loop] {
                                          leader_loop->requestStop();
                                          follower_loop->requestStop();
@@ -251,9 +252,9 @@ TeleopSession::TeleopSession(const TeleopConfig& config) : parts_(std::make_uniq
     p.video = VideoRecording::open(*c.video, *video_camera, *p.follower_loop, follower.plant,
                                    follower.backend->name());
   if (p.ring)
-    p.writer = std::make_unique<teleop::RecordWriter>(c.record_path, leader.model->dof(),
-                                                      follower.model->dof(), *p.ring,
-                                                      c.plot_path.empty() ? 0 : kPlotEvery);
+    p.writer = std::make_unique<teleop::RecordWriter>(
+        c.record_path, leader.model->dof(), follower.model->dof(),
+        p.follower_loop->gripper().has_value(), *p.ring, c.plot_path.empty() ? 0 : kPlotEvery);
 }
 
 TeleopSession::~TeleopSession() {

@@ -54,6 +54,8 @@ crisp_add_binary_test(test_teleop_cli test_teleop_cli.cpp)
 
 # The simulator's cameras: listed by crisp info, chosen with --camera, rendered into episodes.
 crisp_add_binary_test(test_camera_cli test_camera_cli.cpp ${CRISP_RENDERING_TEST_ENVIRONMENT})
+# --image-size: the frames resampled to the policy's size.
+crisp_add_binary_test(test_image_size_cli test_image_size_cli.cpp ${CRISP_RENDERING_TEST_ENVIRONMENT})
 
 # --video on run, teleop, record and bench grasp: the MP4 decoded back by FFmpeg's libraries.
 crisp_add_binary_test(test_video_cli test_video_cli.cpp ${CRISP_RENDERING_TEST_ENVIRONMENT})
@@ -108,4 +110,16 @@ if(NOT CRISP_SANITIZE)
   add_test(NAME ViewBrowser COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_view_browser.py
                                     $<TARGET_FILE:crisp> ${CMAKE_CURRENT_BINARY_DIR}/view_browser)
   set_tests_properties(ViewBrowser PROPERTIES LABELS unit TIMEOUT 180 COST 50)
+endif()
+
+# Cameras on the wire: `crisp run --dds --camera` read by a ROS 2-style subscriber, and
+# `crisp record --wire-camera` fed by camera drivers written in the test (Image, PNG
+# CompressedImage), the episodes read back by h5py.
+if(TARGET crisp_dds)
+  find_package(PNG REQUIRED)
+  crisp_add_binary_test(test_wire_cameras test_wire_cameras.cpp
+                        ${CMAKE_SOURCE_DIR}/cli/src/child_process.cpp
+                        ${CRISP_RENDERING_TEST_ENVIRONMENT})
+  target_link_libraries(test_wire_cameras PRIVATE crisp::dds PNG::PNG)
+  target_include_directories(test_wire_cameras PRIVATE ${CMAKE_SOURCE_DIR}/cli/src)
 endif()

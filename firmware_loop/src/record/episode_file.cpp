@@ -2,10 +2,13 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <functional>
 #include <stdexcept>
 #include <type_traits>
 
+#include "crisp/log/log_schema.hpp"
+#include "crisp/loop/log_values.hpp"
 #include "crisp/sanitizer_build.hpp"
 
 // After a failed H5Fclose (a full disk) HDF5 keeps what it allocated for that file, and its
@@ -150,6 +153,60 @@ void writeFrames(hid_t group, const ImageStream& stream, std::size_t frames,
         "dataset " + name);
 }
 
+// The loop's every tick (control/<column>), one 1-D dataset per column of the log CSV under the
+// CSV's name, deflated in chunks of a few seconds.
+void writeControl(hid_t demo, const std::vector<loop::TickRecord>& rows, int dof, bool gripper,
+                  std::uint64_t lost) {
+  Handle group(H5Gcreate2(demo, "control", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  check(group.ok(), "group control");
+  const hsize_t count = rows.size();
+  Handle space(H5Screate_simple(1, &count, nullptr), H5Sclose);
+  Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (count > 0) {
+    const hsize_t chunk = std::min<hsize_t>(count, 4096);
+    // Byte shuffle first: a column's doubles differ in their low bytes, so that deflate at its
+    // fastest level finds the high ones repeated.
+    check(H5Pset_chunk(properties.get(), 1, &chunk) >= 0 && H5Pset_shuffle(properties.get()) >= 0 &&
+              H5Pset_deflate(properties.get(), 1) >= 0,
+          "group control (chunks)");
+  }
+  std::string columns;
+  std::vector<double> values(rows.size());
+  std::vector<std::uint64_t> ticks(rows.size());
+  std::vector<std::uint32_t> flags(rows.size());
+  for (const LogColumn& column : kLogColumns) {
+    if (column.gripper_only && !gripper) continue;  // as the log CSV of a robot without one
+    for (int j = 0; j < (column.per_joint ? dof : 1); ++j) {
+      const std::string name = logColumnName(column.field, j);
+      columns += (columns.empty() ? "" : ",") + name;
+      hid_t file_type = H5T_IEEE_F64LE, memory_type = H5T_NATIVE_DOUBLE;
+      const void* buffer = values.data();
+      if (column.field == LogField::kTick) {
+        for (std::size_t i = 0; i < rows.size(); ++i) ticks[i] = rows[i].tick;
+        file_type = H5T_STD_U64LE;
+        memory_type = H5T_NATIVE_UINT64;
+        buffer = ticks.data();
+      } else if (column.field == LogField::kFlags) {
+        for (std::size_t i = 0; i < rows.size(); ++i) flags[i] = rows[i].flags;
+        file_type = H5T_STD_U32LE;
+        memory_type = H5T_NATIVE_UINT32;
+        buffer = flags.data();
+      } else {
+        for (std::size_t i = 0; i < rows.size(); ++i)
+          values[i] = loop::logValue(rows[i], column.field, j);
+      }
+      Handle dataset(H5Dcreate2(group.get(), name.c_str(), file_type, space.get(), H5P_DEFAULT,
+                                properties.get(), H5P_DEFAULT),
+                     H5Dclose);
+      check(dataset.ok() && (count == 0 || H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL,
+                                                    H5P_DEFAULT, buffer) >= 0),
+            "dataset control/" + name);
+    }
+  }
+  writeString(group.get(), "columns", columns);
+  writeInt(group.get(), "rows_lost", static_cast<std::int64_t>(lost));
+}
+
 using Record = loop::TickRecord;
 void writeMatrix(hid_t group, const char* name, const std::vector<Record>& samples, int columns,
                  const std::function<double(const Record&, int)>& value) {
@@ -181,7 +238,7 @@ std::vector<std::string> actionColumns(const EpisodeLayout& layout) {
 }
 
 EpisodeFile::EpisodeFile(const std::string& path, const std::string& env_args_json, int dof)
-    : EpisodeFile(path, env_args_json, EpisodeLayout{dof, false, 0.0, 0.08, false, {}}) {}
+    : EpisodeFile(path, env_args_json, EpisodeLayout{dof, false, 0.0, 0.08, false, {}, false}) {}
 
 EpisodeFile::EpisodeFile(const std::string& path, const std::string& env_args_json,
                          const EpisodeLayout& layout)
@@ -211,7 +268,11 @@ EpisodeFile::~EpisodeFile() {
 
 std::string EpisodeFile::writeDemo(const std::vector<Record>& samples,
                                    std::uint64_t samples_expected, double fps,
-                                   const std::vector<std::vector<std::uint8_t>>& images) {
+                                   const std::vector<std::vector<std::uint8_t>>& images,
+                                   const std::vector<std::vector<double>>& image_times,
+                                   const std::vector<std::vector<std::uint8_t>>& image_stale,
+
+                                   const std::vector<Record>& control, std::uint64_t control_lost) {
   prepareHdf5();
   const std::string name = "demo_" + std::to_string(next_demo_++);
   if (file_ < 0) throw std::runtime_error("the episode file " + path_ + " is closed");
@@ -259,11 +320,35 @@ std::string EpisodeFile::writeDemo(const std::vector<Record>& samples,
                     H5Gclose);
       check(stamps.ok(), "group image_timestamps");
       for (std::size_t i = 0; i < images.size(); ++i) {
-        writeFrames(o, layout_.images[i], samples.size(), images[i]);
-        writeMatrix(stamps.get(), layout_.images[i].name.c_str(), samples, 0,
-                    [](const Record& r, int) { return r.t; });
+        const ImageStream& stream = layout_.images[i];
+        writeFrames(o, stream, samples.size(), images[i]);
+        // A sample's index from its place in the vector (the columns are written in order).
+        const Record* first = samples.data();
+        const bool own_times = i < image_times.size();
+        check(!own_times || image_times[i].size() == samples.size(),
+              "the image timestamps of " + stream.name);
+        writeMatrix(stamps.get(), stream.name.c_str(), samples, 0,
+                    [&, own_times](const Record& r, int) {
+                      return own_times ? image_times[i][&r - first] : r.t;
+                    });
+        Handle dataset(H5Dopen2(o, (stream.name + "_image").c_str(), H5P_DEFAULT), H5Dclose);
+        check(dataset.ok(), "dataset " + stream.name + "_image");
+        writeString(dataset.get(), "source", stream.source);
+        if (!stream.marks_stale) continue;
+        const bool own_stale = i < image_stale.size();
+        check(!own_stale || image_stale[i].size() == samples.size(),
+              "the stale marks of " + stream.name);
+        std::int64_t stale = 0;
+        if (own_stale) stale = std::count(image_stale[i].begin(), image_stale[i].end(), 1);
+        writeColumns<std::uint8_t>(o, (stream.name + "_image_stale").c_str(), samples, 0,
+                                   [&, own_stale](const Record& r, int) -> std::uint8_t {
+                                     return own_stale ? image_stale[i][&r - first] : 0;
+                                   });
+        writeInt(dataset.get(), "stale_samples", stale);
+        writeDouble(dataset.get(), "max_image_delay_s", stream.max_image_delay_s);
       }
     }
+    if (layout_.control) writeControl(d, control, layout_.dof, layout_.gripper, control_lost);
     const double span = layout_.gripper_opening_max - layout_.gripper_opening_min;
     const double closed = layout_.gripper_opening_min;
     writeMatrix(d, "actions", samples, layout_.gripper ? 8 : 7,

@@ -24,6 +24,14 @@ EpisodeRecorder::EpisodeRecorder(const RecorderConfig& config, EpisodeFile& file
         1, static_cast<std::uint64_t>(std::llround(config.episode_length_s * config.fps)));
   summary_.path = file.path();
   summary_.fps = config.fps;
+  if (config.frames != nullptr) summary_.stale_samples.assign(config.frames->streams().size(), 0);
+}
+
+void EpisodeRecorder::clearEpisode() {
+  episode_.clear();
+  episode_images_.clear();
+  episode_image_times_.clear();
+  episode_image_stale_.clear();
 }
 
 EpisodeRecorder::~EpisodeRecorder() {
@@ -34,6 +42,7 @@ EpisodeRecorder::~EpisodeRecorder() {
 }
 
 void EpisodeRecorder::start() {
+  if (config_.control != nullptr) config_.control->start();
   thread_ = std::thread([this] {
     pthread_setname_np(pthread_self(), "crisp-record");
     while (!stop_.load(std::memory_order_acquire)) {
@@ -79,15 +88,26 @@ void EpisodeRecorder::take(const loop::TickRecord& sample) {
                config_.episodes;
   };
   if (!recording_ && auto_length_ > 0 && !finished()) apply({CommandKind::kStart});
-  if (!recording_) return;
+  if (!recording_) {
+    if (config_.frames != nullptr) config_.frames->pass(sample);
+    // The next episode starts at a later sample: the control rows up to this one are not needed.
+    if (config_.control != nullptr) config_.control->keepFrom(sample.tick + 1);
+    return;
+  }
   episode_.push_back(sample);
   captureFrames(sample);
   // An automatic episode spans its length in sample times, whether or not one went missing.
   if (auto_length_ > 0 && sample_ + 1 - episode_first_ >= auto_length_) {
+    // The last of --episodes stops the run before it is written (saved or lost, it is the
+    // last): a free-running loop does not run on while the demo's frames and rows are written.
+    const bool last =
+        config_.episodes > 0 &&
+        summary_.episodes_saved + static_cast<int>(summary_.episodes_lost.size()) + 1 >=
+            config_.episodes;
+    if (last) quit();
     ++sample_;  // the episode ends after this sample
     save();
     --sample_;
-    if (finished()) quit();
   }
 }
 
@@ -100,8 +120,7 @@ void EpisodeRecorder::apply(const RecorderCommand& command) {
       }
       recording_ = true;
       episode_first_ = sample_;
-      episode_.clear();
-      episode_images_.clear();
+      clearEpisode();
       if (config_.announce)
         fmt::print(stderr, "crisp: recording: episode started at t = {:.3f} s\n",
                    static_cast<double>(loop::sampleTick(sample_, config_.rate_hz, config_.fps)) /
@@ -127,18 +146,26 @@ void EpisodeRecorder::captureFrames(const loop::TickRecord& sample) {
   if (config_.frames == nullptr) return;
   const std::vector<ImageStream>& streams = config_.frames->streams();
   episode_images_.resize(streams.size());
+  episode_image_times_.resize(streams.size());
+  episode_image_stale_.resize(streams.size());
   frame_pointers_.resize(streams.size());
+  frame_infos_.assign(streams.size(), FrameInfo{sample.t, false});
   for (std::size_t i = 0; i < streams.size(); ++i) {
     std::vector<std::uint8_t>& frames = episode_images_[i];
     frames.resize(frames.size() + streams[i].bytes());
     frame_pointers_[i] = frames.data() + frames.size() - streams[i].bytes();
   }
-  if (config_.frames->capture(sample, frame_pointers_.data())) return;
-  if (summary_.frames_failed++ == 0)
-    fmt::print(stderr, "crisp: recording: error: the cameras could not render t = {:.3f} s\n",
-               sample.t);
-  for (std::size_t i = 0; i < streams.size(); ++i)
-    std::fill(frame_pointers_[i], frame_pointers_[i] + streams[i].bytes(), 0);
+  if (!config_.frames->capture(sample, frame_pointers_.data(), frame_infos_.data())) {
+    if (summary_.frames_failed++ == 0)
+      fmt::print(stderr, "crisp: recording: error: the cameras could not render t = {:.3f} s\n",
+                 sample.t);
+    for (std::size_t i = 0; i < streams.size(); ++i)
+      std::fill(frame_pointers_[i], frame_pointers_[i] + streams[i].bytes(), 0);
+  }
+  for (std::size_t i = 0; i < streams.size(); ++i) {
+    episode_image_times_[i].push_back(frame_infos_[i].t);
+    episode_image_stale_[i].push_back(frame_infos_[i].stale ? 1 : 0);
+  }
 }
 
 void EpisodeRecorder::save() {
@@ -154,8 +181,20 @@ void EpisodeRecorder::save() {
   // The samples the episode should hold: every index from its start to the save.
   const std::uint64_t expected = sample_ - episode_first_;
   const std::string name = file_.nextDemoName();
+  control_rows_.clear();
+  std::uint64_t control_lost = 0;
+  if (config_.control != nullptr)
+    control_lost =
+        config_.control->take(episode_.front().tick, episode_.back().tick, control_rows_);
   try {
-    const std::string demo = file_.writeDemo(episode_, expected, config_.fps, episode_images_);
+    const std::string demo = file_.writeDemo(episode_, expected, config_.fps, episode_images_,
+                                             episode_image_times_, episode_image_stale_,
+                                             control_rows_, control_lost);
+    summary_.control_rows_written += control_rows_.size();
+    for (std::size_t i = 0; i < episode_image_stale_.size() && i < summary_.stale_samples.size();
+         ++i)
+      summary_.stale_samples[i] += static_cast<std::uint64_t>(
+          std::count(episode_image_stale_[i].begin(), episode_image_stale_[i].end(), 1));
     ++summary_.episodes_saved;
     summary_.samples_expected += expected;
     summary_.samples_written += episode_.size();
@@ -169,8 +208,8 @@ void EpisodeRecorder::save() {
     fmt::print(stderr, "crisp: recording: error: {}; the episode ({} samples) is lost\n", e.what(),
                episode_.size());
   }
-  episode_.clear();
-  episode_images_.clear();
+  clearEpisode();
+  control_rows_.clear();
 }
 
 void EpisodeRecorder::discard(const char* why) {
@@ -182,8 +221,7 @@ void EpisodeRecorder::discard(const char* why) {
   ++summary_.episodes_discarded;
   if (config_.announce)
     fmt::print(stderr, "crisp: recording: episode {} ({} samples)\n", why, episode_.size());
-  episode_.clear();
-  episode_images_.clear();
+  clearEpisode();
 }
 
 void EpisodeRecorder::quit() {
@@ -197,14 +235,20 @@ RecordingSummary EpisodeRecorder::finish() {
   stop_.store(true, std::memory_order_release);
   if (thread_.joinable()) thread_.join();
   drain();
+  if (config_.control != nullptr) {
+    config_.control->stop();
+    summary_.control_rows_lost = config_.control->rowsLost();
+    if (summary_.control_rows_lost > 0)
+      fmt::print(stderr, "crisp: recording: {} control rows lost (the control ring was full)\n",
+                 summary_.control_rows_lost);
+  }
   if (recording_) {
     recording_ = false;
     ++summary_.episodes_unsaved_at_exit;
     fmt::print(stderr,
                "crisp: recording: the run ended during an episode ({} samples): not saved\n",
                episode_.size());
-    episode_.clear();
-    episode_images_.clear();
+    clearEpisode();
   }
   try {
     file_.close();

@@ -137,7 +137,8 @@ struct RunReport {
   // With a gripper: the last tick's record (its gripper_* fields), for the summary.
   std::optional<loop::TickRecord> gripper;
 
-  bool failed() const;  // a fault, a lost log, a lost episode or a video not written
+  bool failed() const;  // a fault, a lost log or episode, an invalid input line, a video not
+                        // written
 };
 
 class RunSession {
