@@ -41,7 +41,9 @@ TEST(ImageSizeCli, FramesAreStoredAtTheSizeAskedAsBlockMeansOfTheRenderedOnes) {
                                    {"width", 32},
                                    {"height", 24},
                                    {"rendered_width", 96},
-                                   {"rendered_height", 72}}));
+                                   {"rendered_height", 72},
+                                   {"source", "simulator"},
+                                   {"stale_samples", 0}}));
   const std::string script = R"(
 import h5py, numpy as np, sys
 full = h5py.File(sys.argv[1], "r")["data/demo_0"]

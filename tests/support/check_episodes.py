@@ -57,21 +57,23 @@ KEYS = sorted(list(OBS) + (["gripper_grasp"] if args.gripper else [])
               + [name + "_image" for name in IMAGES])
 
 
-def log_columns(dof):
-    """The log CSV's header (crisp/log/log_schema.hpp) for dof joints."""
+def log_columns(dof, gripper):
+    """The log CSV's header (crisp/log/log_schema.hpp) for dof joints, with or without a gripper."""
     joints = lambda prefix: [f"{prefix}{j + 1}" for j in range(dof)]
     return (["t"] + joints("q") + joints("qd") + joints("tau") + joints("tau_cmd")
             + [f"target_{a}" for a in ("x", "y", "z", "qx", "qy", "qz", "qw")]
             + [f"ee_{a}" for a in ("x", "y", "z", "qx", "qy", "qz", "qw")]
             + [f"e_{a}" for a in ("x", "y", "z", "rx", "ry", "rz")]
             + ["position_error", "rotation_error", "flags", "tick", "wakeup_latency_us",
-               "compute_us"])
+               "compute_us"]
+            + (["gripper_opening", "gripper_target", "gripper_force", "gripper_grasp"]
+               if gripper else []))
 
 
 def check_control(name, demo, n):
     """control/: one row per tick from the first sample's to the last's, the samples among them."""
     control = demo["control"]
-    columns = log_columns(args.dof)
+    columns = log_columns(args.dof, args.gripper)
     assert control.attrs["columns"].split(",") == columns, control.attrs["columns"]
     assert sorted(control.keys()) == sorted(columns), sorted(control.keys())
     assert int(control.attrs["rows_lost"]) == 0, f"{name}: control rows lost"
@@ -80,7 +82,7 @@ def check_control(name, demo, n):
     rows = int(ticks[-1] - ticks[0]) + 1
     for column in columns:
         d = control[column]
-        dtype = {"tick": np.uint64, "flags": np.uint32}.get(column, np.float64)
+        dtype = {"tick": np.uint64, "flags": np.uint32, "gripper_grasp": np.uint8}.get(column, np.float64)
         assert d.shape == (rows,) and d.dtype == dtype, f"{name}/control/{column}: {d.shape} {d.dtype}, expected ({rows},) {np.dtype(dtype)}"
         assert d.compression == "gzip" and d.chunks is not None, f"{name}/control/{column}: {d.compression} {d.chunks}"
     assert np.array_equal(tick, np.arange(ticks[0], ticks[-1] + 1, dtype=np.uint64)), f"{name}: control ticks not every tick"
@@ -95,6 +97,10 @@ def check_control(name, demo, n):
     for prefix, pos, quat in (("ee", "ee_pos", "ee_quat"), ("target", "target_pos", "target_quat")):
         stream = np.stack([control[f"{prefix}_{a}"][()][k] for a in ("x", "y", "z", "qx", "qy", "qz", "qw")], axis=1)
         assert np.array_equal(stream, np.hstack([obs[pos][()], obs[quat][()]])), f"{name}: control {prefix} pose differs from obs"
+    if args.gripper:
+        for column, key in (("gripper_opening", "gripper_opening"), ("gripper_force", "gripper_force"),
+                            ("gripper_grasp", "gripper_grasp")):
+            assert np.array_equal(control[column][()][k], obs[key][()][:, 0]), f"{name}: control {column} at the sample ticks differs from obs/{key}"
     return rows
 
 with h5py.File(args.file, "r") as f:

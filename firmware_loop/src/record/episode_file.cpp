@@ -174,6 +174,7 @@ void writeControl(hid_t demo, const std::vector<loop::TickRecord>& rows, int dof
   std::vector<double> values(rows.size());
   std::vector<std::uint64_t> ticks(rows.size());
   std::vector<std::uint32_t> flags(rows.size());
+  std::vector<std::uint8_t> grasps(rows.size());
   for (const LogColumn& column : kLogColumns) {
     if (column.gripper_only && !gripper) continue;  // as the log CSV of a robot without one
     for (int j = 0; j < (column.per_joint ? dof : 1); ++j) {
@@ -191,6 +192,12 @@ void writeControl(hid_t demo, const std::vector<loop::TickRecord>& rows, int dof
         file_type = H5T_STD_U32LE;
         memory_type = H5T_NATIVE_UINT32;
         buffer = flags.data();
+      } else if (column.field == LogField::kGripperGrasp) {  // as obs/gripper_grasp
+        for (std::size_t i = 0; i < rows.size(); ++i)
+          grasps[i] = static_cast<std::uint8_t>(rows[i].gripper_grasp);
+        file_type = H5T_STD_U8LE;
+        memory_type = H5T_NATIVE_UINT8;
+        buffer = grasps.data();
       } else {
         for (std::size_t i = 0; i < rows.size(); ++i)
           values[i] = loop::logValue(rows[i], column.field, j);
