@@ -32,6 +32,7 @@ int runCrisp(int argc, char** argv, const char* version, const char* git_commit)
   addTeleopCommand(app, exit_code);
   addTopicsCommand(app, exit_code);
   addRecordCommand(app, exit_code);
+  addViewCommand(app, exit_code);
   addCompleteCommand(app, exit_code);
   app.parse_complete_callback([&] {
     if (!data_dir.empty()) session::setDataDirectoryOverride(data_dir);

@@ -35,6 +35,7 @@ void addBenchDdsCommand(CLI::App& bench, int& exit_code);
 void addBenchFaultsCommand(CLI::App& bench, int& exit_code);
 void addBenchGraspCommand(CLI::App& bench, int& exit_code);
 void addCompleteCommand(CLI::App& app, int& exit_code);
+void addViewCommand(CLI::App& app, int& exit_code);
 
 // Parses "v1,v2,...,vn" (n given) for options such as --q.
 std::vector<double> parseVector(const std::string& text, std::size_t expected, const char* option);

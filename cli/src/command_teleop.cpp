@@ -24,6 +24,7 @@
 #include "file_roles.hpp"
 #include "recording_options.hpp"
 #include "stop_signals.hpp"
+#include "view_options.hpp"
 
 namespace crisp::cli {
 namespace {
@@ -65,6 +66,8 @@ struct TeleopOptions {
   int priority = 80;
   bool no_status = false;
   session::RecordingOptions recording;  // --record-episodes: the follower (crisp-record(1))
+  std::string view;                     // --view [ADDRESS:]PORT: the follower (crisp-run(1))
+  bool view_control = false;
 };
 
 // "fr3:sim" or "fr3:can:can0".
@@ -300,6 +303,7 @@ session::TeleopConfig teleopConfig(const TeleopOptions& o) {
   c.record_path = o.record;
   c.plot_path = o.plot;
   c.recording = o.recording;
+  if (!o.view.empty()) c.view = viewChoice(o.view, o.view_control);
   return c;
 }
 
@@ -316,6 +320,7 @@ int teleopCommand(const TeleopOptions& o) {
               << " reports neither an F/T wrench nor an external torque estimate: nothing will "
                  "be reflected to the leader\n";
   session::TeleopSession teleop(config);
+  if (config.view) std::cerr << "crisp teleop: view at " << teleop.viewUrl() << "\n";
 
   StopSignals signals;
   for (const std::string& problem : teleop.start())
@@ -368,6 +373,7 @@ int teleopCommand(const TeleopOptions& o) {
     std::cerr << "crisp teleop: warning: the recording lost " << s.record_drops << " rows\n";
   if (!report.plot_path.empty()) result["plot"] = report.plot_path;
   if (!report.recording.is_null()) result["recording"] = report.recording;
+  if (!report.view.is_null()) result["view"] = report.view;
   if (o.json) {
     printJson(result);
   } else {
@@ -474,6 +480,7 @@ void addTeleopCommand(CLI::App& app, int& exit_code, const session::RecordingOpt
   command->add_option("--priority", options->priority,
                       "SCHED_FIFO priority with --realtime (1..99, default 80)");
   command->add_flag("--no-status", options->no_status, "No live status line on the terminal");
+  addViewOptions(*command, options->view, options->view_control);
   if (recording != nullptr) {
     options->recording = *recording;
   } else {

@@ -115,7 +115,7 @@ class ArmView {
     this.base.add(this.trail);
   }
 
-  // A state message: joints (q, half the gripper's opening per finger), object, target, trail.
+  // A state message: joints (q, half the gripper's opening per finger), object, target.
   pose(state) {
     const matrix = new THREE.Matrix4(), step = new THREE.Matrix4();
     const axis = new THREE.Vector3();
@@ -145,14 +145,23 @@ class ArmView {
     }
     this.target.position.fromArray(state.target, 0);
     this.target.quaternion.fromArray(state.target, 3);
+    this.ee.fromArray(state.ee, 0);
+  }
+
+  // The end effector's trail: the newest kTrailPoints positions.
+  addTrailPoint(ee) {
     if (this.trailCount === kTrailPoints) {
       this.trailPositions.copyWithin(0, 3);
       --this.trailCount;
     }
-    this.trailPositions.set(state.ee.slice(0, 3), 3 * this.trailCount++);
+    this.trailPositions.set(ee.slice(0, 3), 3 * this.trailCount++);
     this.trail.geometry.setDrawRange(0, this.trailCount);
     this.trail.geometry.attributes.position.needsUpdate = true;
-    this.ee.fromArray(state.ee, 0);
+  }
+
+  clearTrail() {
+    this.trailCount = 0;
+    this.trail.geometry.setDrawRange(0, 0);
   }
 
   // Renders; returns where the end effector is on the page (CSS pixels), for tests.

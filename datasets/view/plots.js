@@ -10,6 +10,7 @@ class TimePlot {
     this.span = span;
     this.samples = [];     // [t, v0, v1, ...]
   }
+  clear() { this.samples = []; }
   add(t, values) {
     this.samples.push([t, ...values]);
     while (this.samples.length > 0 && this.samples[0][0] < t - this.span) this.samples.shift();
@@ -66,6 +67,10 @@ class TimingHistogram {
     this.bins = 40;
     this.wake = new Array(this.bins).fill(0);
     this.compute = new Array(this.bins).fill(0);
+  }
+  clear() {
+    this.wake.fill(0);
+    this.compute.fill(0);
   }
   bin(us) {
     const b = Math.floor((Math.log10(Math.max(us, 1)) / 5) * this.bins);

@@ -23,11 +23,47 @@ function banner(text, kind) {
   b.className = "banner " + kind;
 }
 
-function showState(s) {
-  latest = s;
-  ++frames;
+let replay = null;  // crisp view FILE: the player
+
+// What the page keeps from the frames so far: the largest errors, the plots, the trail.
+function accumulate(s) {
   positionMax = Math.max(positionMax, s.position_error);
   rotationMax = Math.max(rotationMax, s.rotation_error);
+  errorPlot.add(s.t, [s.position_error, s.rotation_error]);
+  timing.add(s.wakeup_us, s.compute_us);
+}
+
+function showState(s) {
+  ++frames;
+  accumulate(s);
+  arm.addTrailPoint(s.ee);
+  display(s);
+  $("frames").textContent = frames;
+}
+
+// A replay's frame `index`: after a jump, what the frames before it made is made again.
+function showReplayFrame(all, index, jumped) {
+  if (jumped) {
+    positionMax = 0;
+    rotationMax = 0;
+    errorPlot.clear();
+    timing.clear();
+    arm.clearTrail();
+    for (let i = 0; i < index; ++i) {
+      accumulate(all[i]);
+      if (i >= index - kTrailPoints) arm.addTrailPoint(all[i].ee);
+    }
+  }
+  accumulate(all[index]);
+  arm.addTrailPoint(all[index].ee);
+  display(all[index]);
+  const ended = index === all.length - 1;
+  document.body.dataset.replayIndex = index;
+  if (ended) banner(`replay: the end of ${scene.replay.file}`, "ended");
+}
+
+function display(s) {
+  latest = s;
   $("ticks").textContent = s.ticks;
   $("time").textContent = s.t.toFixed(3) + " s";
   $("position-error").textContent = (s.position_error * 1e3).toFixed(3) + " mm";
@@ -35,17 +71,20 @@ function showState(s) {
   $("position-max").textContent = (positionMax * 1e3).toFixed(3) + " mm";
   $("rotation-max").textContent = rotationMax.toFixed(4) + " rad";
   $("overruns").textContent = s.overruns;
-  $("frames").textContent = frames;
+  const mm = (v) => (v === null ? "-" : (v * 1e3).toFixed(1));
   $("gripper").textContent = s.gripper
-    ? `opening ${(s.gripper[0] * 1e3).toFixed(1)} mm (target ${(s.gripper[1] * 1e3).toFixed(1)}), ` +
-      `force ${s.gripper[2].toFixed(1)} N, ${s.grasp}` : "none";
-  errorPlot.add(s.t, [s.position_error, s.rotation_error]);
-  timing.add(s.wakeup_us, s.compute_us);
+    ? `opening ${mm(s.gripper[0])} mm (target ${mm(s.gripper[1])}), ` +
+      `force ${s.gripper[2] === null ? "-" : s.gripper[2].toFixed(1)} N, ${s.grasp}` : "none";
   const holds = [];
   if (s.flags & kFlagWatchdogPose) holds.push("pose");
   if (s.flags & kFlagWatchdogJoint) holds.push("joint");
   if (s.flags & kFlagWatchdogWrench) holds.push("wrench");
   if (s.flags & kFlagWatchdogStiffness) holds.push("stiffness");
+  const source = scene.replay ? `replay of ${scene.replay.file} (${scene.replay.kind}` +
+                                (scene.replay.demo ? ` ${scene.replay.demo}` : "") + ")"
+                 : scene.teleop ? `teleop: follower ${scene.teleop.follower} (drawn) tracking the ` +
+                                  `leader ${scene.teleop.leader}'s target (${scene.teleop.mode})`
+                              : `live: ${scene.robot} on ${scene.backend}`;
   if (s.fault || (s.flags & kFlagFault)) {
     banner(`FAULT: ${s.fault || "safe state"} (safe state since the fault)`, "fault");
   } else if (s.flags & kFlagStopping) {
@@ -53,7 +92,7 @@ function showState(s) {
   } else if (holds.length > 0) {
     banner(`watchdog: ${holds.join(", ")} target silent, holding`, "hold");
   } else {
-    banner(`live: ${scene.robot} on ${scene.backend}, preset ${scene.preset}` +
+    banner(`${source}: ${scene.robot}, preset ${scene.preset}` +
            (s.flags & kFlagHardLimit ? " [hard limit]" : ""), "live");
   }
   arm.pose(s);
@@ -62,7 +101,8 @@ function showState(s) {
 
 // Renders only what changed: at the view's frame rate, not the screen's (software WebGL on
 // the robot's computer would take a core from the loop's machine otherwise).
-function draw() {
+function draw(now) {
+  if (replay) replay.step(now);
   if (!dirty) {
     requestAnimationFrame(draw);
     return;
@@ -109,12 +149,19 @@ function connect() {
       $("robot").textContent = `${m.robot}: ${m.dof} joints, ${m.rate_hz} Hz, view ${m.frame_rate_hz} Hz`;
       arm.build(m);
       if (m.control) setUpControl(socket);
+      if (m.replay) {
+        replay = new ReplayPlayer(m.replay, showReplayFrame);
+        banner(`replay of ${m.replay.file}: loading ${m.replay.frames} frames`, "connecting");
+      }
+    } else if (m.type === "replay") {
+      replay.add(m);
     } else if (m.type === "state") {
       showState(m);
     } else if (m.type === "end") {
       ended = true;
       document.body.dataset.ended = "yes";
-      banner(`the run ended after ${latest ? latest.ticks : 0} ticks`, "ended");
+      banner(replay ? "the viewer stopped (crisp view ended)"
+                    : `the run ended after ${latest ? latest.ticks : 0} ticks`, "ended");
     } else if (m.type === "reply") {
       $("reply").textContent = m.ok ? "applied" : "refused: " + m.error;
     }

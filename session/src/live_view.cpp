@@ -118,13 +118,16 @@ std::string applyViewRequest(const std::string& message, LiveParameters* live,
 }
 
 std::unique_ptr<view::ViewServer> openView(const Rig& rig, const loop::ControlLoop& loop,
-                                           const ViewChoice& choice, view::ControlHandler control) {
+                                           const ViewChoice& choice, view::ControlHandler control,
+                                           const json& teleop) {
   view::ViewConfig config;
   config.address = choice.address;
   config.frame_rate_hz = choice.frame_rate_hz;
   config.page_dir = viewPageDirectory();
   config.three_dir = threeJsDirectory();
-  config.scene_json = viewScene(rig, choice).dump();
+  json scene = viewScene(rig, choice);
+  scene["teleop"] = teleop;
+  config.scene_json = scene.dump();
   if (choice.control) config.control = std::move(control);
   try {
     return std::make_unique<view::ViewServer>(

@@ -52,6 +52,10 @@ struct RunSession::Parts {
   std::optional<PickAndPlaceSetup> pick_and_place;  // --demo pick-and-place
   std::unique_ptr<view::ViewServer> view;           // --view
   std::atomic<bool> view_stop{false};               // a page asked to stop (--view-control)
+  // The page's refused requests (the view's thread's; read after it has stopped): the count
+  // and the first reasons.
+  std::uint64_t view_refused = 0;
+  std::vector<std::string> view_refusals;
 };
 
 namespace {
@@ -192,10 +196,13 @@ RunSession::RunSession(Rig& rig, const SessionConfig& config)
   next_memory_sample_s_ = memory_interval_s_;
   if (config_.view)
     p.view = openView(rig, *loop_, *config_.view, [this](const std::string& message) {
-      return applyViewRequest(message, parts_->live.get(), [this] {
+      std::string refusal = applyViewRequest(message, parts_->live.get(), [this] {
         parts_->view_stop = true;  // the view's thread: stop_cause_ is the caller's
         loop_->requestDampedStop();
       });
+      if (!refusal.empty() && parts_->view_refused++ < loop::TargetStream::kMaxRefusalsKept)
+        parts_->view_refusals.push_back(refusal);
+      return refusal;
     });
 }
 
@@ -317,6 +324,11 @@ const RunReport& RunSession::finish() {
     report.parameter_refusals = stream_->parameterRefusals();
     report.parameter_refusal_reasons = stream_->refusals();
   }
+  // The page's refused requests count as every refused run-time change does.
+  report.parameter_refusals += p.view_refused;
+  for (const std::string& reason : p.view_refusals)
+    if (report.parameter_refusal_reasons.size() < loop::TargetStream::kMaxRefusalsKept)
+      report.parameter_refusal_reasons.push_back("view: " + reason);
 #ifdef CRISP_WITH_DDS
   if (p.bridge) {
     const dds::ParameterRequestStatistics& requests = p.bridge->statistics().parameter_requests;

@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -103,6 +104,8 @@ struct TeleopSession::Parts {
   std::unique_ptr<loop::ControlLoop> leader_loop, follower_loop;
   std::unique_ptr<EpisodeRecording> recording;
   std::unique_ptr<teleop::RecordWriter> writer;
+  std::unique_ptr<view::ViewServer> view;  // --view: the follower
+  std::atomic<bool> view_stop{false};
   std::string stop_cause;
   std::chrono::steady_clock::time_point wall_start;
   bool started = false;
@@ -247,6 +250,21 @@ TeleopSession::TeleopSession(const TeleopConfig& config) : parts_(std::make_uniq
     p.writer = std::make_unique<teleop::RecordWriter>(c.record_path, leader.model->dof(),
                                                       follower.model->dof(), *p.ring,
                                                       c.plot_path.empty() ? 0 : kPlotEvery);
+  if (c.view) {
+    // The follower's parameters are not live here: a page may only stop both arms.
+    Parts* parts = &p;
+    p.view = openView(follower, *p.follower_loop, *c.view,
+                      [parts, leader_loop, follower_loop](const std::string& message) {
+                        return applyViewRequest(message, nullptr, [&] {
+                          parts->view_stop = true;
+                          leader_loop->requestDampedStop();
+                          follower_loop->requestDampedStop();
+                        });
+                      },
+                      {{"leader", c.leader.text},
+                       {"follower", c.follower.text},
+                       {"mode", c.joint_mode ? "joint" : "pose"}});
+  }
 }
 
 TeleopSession::~TeleopSession() {
@@ -282,6 +300,7 @@ std::vector<std::string> TeleopSession::start() {
     p.follower_loop->requestStop();
     throw;
   }
+  if (p.view) p.view->start();
   return problems;
 }
 
@@ -313,6 +332,8 @@ const TeleopReport& TeleopSession::finish() {
   if (p.report) return *p.report;
   p.leader_loop->join();
   p.follower_loop->join();
+  if (p.view) p.view->stop();  // after the last tick: the pages get the final state
+  if (p.view_stop && p.stop_cause.empty()) p.stop_cause = "view";
   TeleopReport r;
   r.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - p.wall_start).count();
@@ -335,6 +356,7 @@ const TeleopReport& TeleopSession::finish() {
     r.recording = p.recording->finish();
     r.recording_failed = p.recording->failed();
   }
+  if (p.view) r.view = viewReport(*p.view);
   p.report = std::move(r);
   return *p.report;
 }
@@ -342,5 +364,6 @@ const TeleopReport& TeleopSession::finish() {
 const loop::ControlLoop& TeleopSession::leaderLoop() const { return *parts_->leader_loop; }
 const loop::ControlLoop& TeleopSession::followerLoop() const { return *parts_->follower_loop; }
 const Transform& TeleopSession::leaderStartPose() const { return parts_->leader->start_pose; }
+std::string TeleopSession::viewUrl() const { return parts_->view ? parts_->view->url() : ""; }
 
 }  // namespace crisp::session

@@ -100,4 +100,9 @@ if(NOT CRISP_SANITIZE)
   add_test(NAME ViewBrowser COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_view_browser.py
                                     $<TARGET_FILE:crisp> ${CMAKE_CURRENT_BINARY_DIR}/view_browser)
   set_tests_properties(ViewBrowser PROPERTIES LABELS unit TIMEOUT 180 COST 50)
+  # `crisp view FILE`: a log's and an episode's replay in the browser (ticks, slider, play).
+  add_test(NAME ViewReplayBrowser
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_view_replay_browser.py
+                   $<TARGET_FILE:crisp> ${CMAKE_CURRENT_BINARY_DIR}/view_replay_browser)
+  set_tests_properties(ViewReplayBrowser PROPERTIES LABELS unit TIMEOUT 240 COST 50)
 endif()

@@ -77,6 +77,7 @@ struct ViewServer::Impl {
   struct Page {
     std::uint64_t last_frame = 0;  // the frame number this page got last
     bool scene_sent = false;
+    std::size_t replay_sent = 0;  // of config.replay_messages
     bool ended = false;
     std::string reply;     // an answer to its control message, not yet sent
     std::string incoming;  // a message arriving in fragments
@@ -145,6 +146,8 @@ struct ViewServer::Impl {
     } else if (!page.reply.empty()) {
       ok = send(wsi, page.reply);
       page.reply.clear();
+    } else if (page.replay_sent < config.replay_messages.size()) {
+      ok = send(wsi, config.replay_messages[page.replay_sent++]);
     } else if (page.last_frame < frame_number) {
       ok = send(wsi, frame_text);
       page.last_frame = frame_number;
@@ -172,7 +175,7 @@ struct ViewServer::Impl {
     if (!lws_is_final_fragment(wsi) || lws_remaining_packet_payload(wsi) > 0) return;
     std::string refusal;
     if (!config.control) {
-      refusal = "the view is read only (crisp run --view-control lets the page change the run)";
+      refusal = "the view is read only (--view-control lets the page change the run)";
     } else if (page.incoming.size() >= kMaxIncoming) {
       refusal = "message too long";
     } else {
@@ -191,6 +194,7 @@ struct ViewServer::Impl {
   }
 
   void sample() {
+    if (!state) return;  // a replay: its frames went out after the scene
     const std::uint64_t ticks = state(record);
     if (ticks == 0 || ticks == last_ticks) return;
     last_ticks = ticks;

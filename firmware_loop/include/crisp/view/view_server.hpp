@@ -21,6 +21,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "crisp/loop/tick_record.hpp"
 #include "crisp/view/view_address.hpp"
@@ -46,6 +47,9 @@ struct ViewConfig {
   std::string page_dir;    // index.html and its scripts
   std::string three_dir;   // three.min.js and examples/ (Debian: /usr/share/javascript/three)
   std::string scene_json;  // the first message to every page
+  // Sent to every page after the scene, in order (a replay's frames: crisp view FILE). With
+  // no state source (null), pages get nothing else but the replies and the end.
+  std::vector<std::string> replay_messages;
   ControlHandler control;  // null: read only (a page's requests are refused)
 };
 

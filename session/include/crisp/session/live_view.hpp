@@ -36,9 +36,12 @@ nlohmann::json viewScene(const Rig& rig, const ViewChoice& choice);
 std::string applyViewRequest(const std::string& message, LiveParameters* live,
                              const std::function<void()>& stop);
 
-// Binds (view::ViewError: SpecError for the caller), serving the loop's state.
+// Binds (view::ViewError: SpecError for the caller), serving the loop's state. teleop: the
+// scene's "teleop" (the leader and follower of crisp teleop: the page draws the follower and
+// names its target the leader's); null for a run.
 std::unique_ptr<view::ViewServer> openView(const Rig& rig, const loop::ControlLoop& loop,
-                                           const ViewChoice& choice, view::ControlHandler control);
+                                           const ViewChoice& choice, view::ControlHandler control,
+                                           const nlohmann::json& teleop = nullptr);
 
 // The summary's "view": the URL and what the server counted.
 nlohmann::json viewReport(const view::ViewServer& server);

@@ -111,7 +111,7 @@ struct RunReport {
   std::string input_error;  // the target stream's first invalid line
   // Run-time parameter changes refused (the running parameters kept), and why (the first
   // loop::TargetStream::kMaxRefusalsKept).
-  std::uint64_t parameter_refusals = 0;  // on the stream and over DDS
+  std::uint64_t parameter_refusals = 0;  // on the stream, over DDS and from the view
   std::vector<std::string> parameter_refusal_reasons;
   // What ran at the end: the preset's name (a switch_preset's), a load_parameters file's
   // path; empty when the run took no parameter changes (no stream, no DDS).

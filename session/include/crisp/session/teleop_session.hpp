@@ -7,12 +7,14 @@
 // into a TeleopReport. `crisp teleop` and `crisp record --teleop` run it.
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "crisp/loop/control_loop.hpp"
 #include "crisp/loop/realtime.hpp"
 #include "crisp/session/episode_recording.hpp"
+#include "crisp/session/live_view.hpp"
 #include "crisp/session/rig.hpp"
 #include "crisp/teleop/teleop_bridge.hpp"
 
@@ -57,6 +59,9 @@ struct TeleopConfig {
   std::string record_path;      // both arms per tick (CSV); empty: none
   std::string plot_path;        // an SVG of the follower's tracking; empty: none
   RecordingOptions recording;   // episodes of the follower
+  // --view: the follower in the live view, its target the leader's (read only, or with
+  // --view-control a page may stop both arms).
+  std::optional<ViewChoice> view;
 };
 
 struct TeleopArmReport {
@@ -89,6 +94,7 @@ struct TeleopReport {
   nlohmann::json recording;  // null without recording
   bool recording_failed = false;
   std::vector<std::string> realtime_problems;
+  nlohmann::json view;  // the live view's URL and counts; null without --view
 
   bool failed() const { return !faults.empty() || recording_failed; }
 };
@@ -114,6 +120,8 @@ class TeleopSession {
   const loop::ControlLoop& leaderLoop() const;
   const loop::ControlLoop& followerLoop() const;
   const Transform& leaderStartPose() const;
+  // The live view's page (TeleopConfig::view), bound from the constructor on; empty: none.
+  std::string viewUrl() const;
 
  private:
   struct Parts;
