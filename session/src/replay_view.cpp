@@ -8,6 +8,7 @@
 
 #include "crisp/loop/log_reader.hpp"
 #include "crisp/record/episode_reader.hpp"
+#include "crisp/session/spec_error.hpp"
 #include "crisp/view/view_frame.hpp"
 
 namespace crisp::session {
@@ -37,7 +38,8 @@ ReplayFile loadLog(const std::string& path, double frame_rate_hz) {
     last_kept = row.t >= next - 1e-9;
     if (!last_kept) return;
     file.frames.push_back(row);
-    next = std::max(next + period, row.t);
+    // The next sample a period on; after a gap (rows lost), from this row.
+    next = std::max(std::isfinite(next) ? next + period : row.t + period, row.t);
   });
   if (summary.rows == 0) throw loop::LogReadError(path + ":2: the log has no rows");
   if (!last_kept) file.frames.push_back(last);
@@ -73,8 +75,7 @@ ReplayFile loadEpisode(const std::string& path, const std::string& demo) {
 
 ReplayFile loadReplay(const std::string& path, const std::string& demo, double frame_rate_hz) {
   if (isHdf5(path)) return loadEpisode(path, demo);
-  if (!demo.empty())
-    throw std::invalid_argument("--demo: " + path + " is a log, not an episode file");
+  if (!demo.empty()) throw SpecError("--demo: " + path + " is a log, not an episode file");
   ReplayFile file = loadLog(path, frame_rate_hz);
   while (file.frames.size() > kMaxFrames) {  // every other frame, the last kept
     std::vector<loop::TickRecord> kept;

@@ -92,6 +92,12 @@ target_compile_definitions(test_law_cli
 # gripper targets on stdin.
 crisp_add_binary_test(test_pick_and_place_cli test_pick_and_place_cli.cpp)
 
+# The live view through the binary without a browser: --view-control's validation, another
+# site's page refused, teleop --view, crisp view FILE's frames and its errors for bad files.
+crisp_add_binary_test(test_view_cli test_view_cli.cpp ${CMAKE_SOURCE_DIR}/cli/src/child_process.cpp)
+target_include_directories(test_view_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli/src)
+target_link_libraries(test_view_cli PRIVATE crisp::core)
+
 # `crisp run --view` in headless Chromium (Debian's chromium): the page shows the run's ticks
 # and tracking error, and its screenshot the arm where its 3D view puts it. Release trees
 # only: the sanitizer trees' runs would test Chromium's patience, not crisp's code (the
