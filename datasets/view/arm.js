@@ -4,6 +4,11 @@
 "use strict";
 
 const kTrailPoints = 600;  // 20 s at 30 Hz
+const kContactArrows = 16;  // the plant's snapshot holds at most 16 contacts
+
+// An arrow's length for a force: logarithmic, so a cube's weight (about 0.25 N a corner) and a
+// grasp (tens of N) both show: 6 cm at 0.25 N, 8 cm at 1 N, 12 cm at 10 N.
+function arrowLength(newtons) { return 0.04 + 0.04 * Math.log10(1 + newtons / 0.1); }
 
 function geomMesh(g) {
   const [r, gr, b, a] = g.rgba;
@@ -113,6 +118,40 @@ class ArmView {
     this.trail = new THREE.Line(trail, new THREE.LineBasicMaterial({ color: 0xd04000 }));
     this.trail.frustumCulled = false;
     this.base.add(this.trail);
+    // Contact forces: drawn over everything (a force on a cube's face lies inside the cube).
+    this.arrows = [];
+    for (let i = 0; i < kContactArrows; ++i) {
+      const arrow = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 0.05,
+                                          0x00a0ff, 0.02, 0.014);
+      for (const part of [arrow.line, arrow.cone]) {
+        part.material.depthTest = false;
+        part.renderOrder = 10;
+      }
+      arrow.visible = false;
+      this.base.add(arrow);
+      this.arrows.push(arrow);
+    }
+  }
+
+  // A state's contacts ([x, y, z, fx, fy, fz, body, other], base frame): an arrow at each
+  // point along the force on `body`. Returns the number drawn and the largest force.
+  showContacts(contacts) {
+    let drawn = 0, largest = 0;
+    const direction = new THREE.Vector3();
+    for (let i = 0; i < this.arrows.length; ++i) {
+      const c = contacts && i < contacts.length ? contacts[i] : null;
+      const arrow = this.arrows[i];
+      direction.set(c ? c[3] : 0, c ? c[4] : 0, c ? c[5] : 0);
+      const newtons = direction.length();
+      arrow.visible = c !== null && newtons > 0.01;
+      if (!arrow.visible) continue;
+      ++drawn;
+      largest = Math.max(largest, newtons);
+      arrow.position.set(c[0], c[1], c[2]);
+      arrow.setDirection(direction.normalize());
+      arrow.setLength(arrowLength(newtons), 0.02, 0.014);
+    }
+    return { drawn, largest };
   }
 
   // A state message: joints (q, half the gripper's opening per finger), object, target.

@@ -96,6 +96,15 @@ function display(s) {
            (s.flags & kFlagHardLimit ? " [hard limit]" : ""), "live");
   }
   arm.pose(s);
+  if (arm.arrows) {
+    const shown = arm.showContacts(s.contacts);
+    const names = (c) => scene.geometry ? `${scene.geometry.bodies[c[6]].name}-${scene.geometry.bodies[c[7]].name}` : "";
+    const pairs = [...new Set((s.contacts || []).map(names))].filter((n) => n).join(", ");
+    $("contacts").textContent = s.contacts === undefined
+      ? (scene.replay ? "not in the file" : "none (not simulated)")
+      : `${shown.drawn} drawn, largest ${shown.largest.toFixed(1)} N` + (pairs ? ` (${pairs})` : "");
+    document.body.dataset.contacts = shown.drawn;
+  }
   dirty = true;
 }
 

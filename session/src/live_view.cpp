@@ -1,6 +1,9 @@
 #include "crisp/session/live_view.hpp"
 
+#include <fmt/format.h>
+
 #include <filesystem>
+#include <iterator>
 
 #include "crisp/session/robot_catalog.hpp"
 #include "crisp/session/spec_error.hpp"
@@ -56,6 +59,20 @@ json geometryJson(const sim::PlantGeometry& g) {
 }
 
 }  // namespace
+
+void appendContacts(const sim::MujocoPlant& plant, std::string& fields) {
+  sim::PlantContacts c;
+  if (plant.latestContacts(c) == 0) return;
+  auto out = std::back_inserter(fields);
+  fmt::format_to(out, ",\"contacts\":[");
+  for (int i = 0; i < c.count; ++i) {
+    const sim::PlantContact& k = c.contacts[i];
+    fmt::format_to(out, "{}[{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{},{}]", i > 0 ? "," : "",
+                   k.position[0], k.position[1], k.position[2], k.force[0], k.force[1], k.force[2],
+                   k.body, k.other);
+  }
+  fmt::format_to(out, "],\"contacts_left_out\":{}", c.left_out);
+}
 
 std::string viewPageDirectory() {
   return (std::filesystem::path(dataDirectory()) / "view").string();
@@ -129,6 +146,11 @@ std::unique_ptr<view::ViewServer> openView(const Rig& rig, const loop::ControlLo
   scene["teleop"] = teleop;
   config.scene_json = scene.dump();
   if (choice.control) config.control = std::move(control);
+  if (rig.plant != nullptr) {
+    sim::MujocoPlant* plant = rig.plant;
+    plant->enableContactSnapshots();
+    config.frame_extra = [plant](std::string& fields) { appendContacts(*plant, fields); };
+  }
   try {
     return std::make_unique<view::ViewServer>(
         [&loop](loop::TickRecord& record) { return loop.latestState(record); }, config);

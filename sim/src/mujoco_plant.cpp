@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "crisp/loop/seqlock.hpp"
 #include "mujoco_alignment.hpp"
 #include "plant_scene.hpp"
 
@@ -369,6 +370,45 @@ struct MujocoPlant::Impl {
   SceneObjects scene;
   int cube_qpos_adr = -1;  // the cube's free joint (7 qpos) and dofs (6 qvel)
   int cube_dof_adr = -1;
+  int cube_body = -1;
+
+  // enableContactSnapshots(): set before the loop's thread starts, read on it.
+  bool snapshot_contacts = false;
+  int snapshot_countdown = 0;
+  loop::Seqlock<PlantContacts> contact_snapshots;
+
+  // Every contact but the arm's with itself, with its force on the object or the arm.
+  void snapshotContacts() noexcept {
+    PlantContacts c;
+    c.t = d->time;
+    const Transform world_to_base = map.base_in_world.inverse();
+    for (int i = 0; i < d->ncon; ++i) {
+      const mjContact& contact = d->contact[i];
+      const int b1 = m->geom_bodyid[contact.geom1];
+      const int b2 = m->geom_bodyid[contact.geom2];
+      if (onArm(b1) && onArm(b2)) continue;
+      if (c.count == PlantContacts::kMax) {
+        ++c.left_out;
+        continue;
+      }
+      mjtNum local[6];
+      mj_contactForce(m, d, i, local);
+      Vector3d force = Vector3d::Zero();  // on geom2 (the contact frame's normal points to it)
+      for (int k = 0; k < 3; ++k) force += local[k] * detail::toVector(contact.frame + 3 * k);
+      const bool on_first = b1 == cube_body || (b2 != cube_body && onArm(b1) && !onArm(b2));
+      if (on_first) force = -force;
+      PlantContact& out = c.contacts[c.count++];
+      const Vector3d p = world_to_base.apply(detail::toVector(contact.pos));
+      const Vector3d f = world_to_base.rotation * force;
+      for (int k = 0; k < 3; ++k) {
+        out.position[k] = p[k];
+        out.force[k] = f[k];
+      }
+      out.body = on_first ? b1 : b2;
+      out.other = on_first ? b2 : b1;
+    }
+    contact_snapshots.store(c);
+  }
 
   std::mt19937 rng;
   std::normal_distribution<double> normal{0.0, 1.0};
@@ -482,6 +522,7 @@ MujocoPlant::MujocoPlant(const std::string& mjcf_path, const Model& model,
       const int joint = mj_name2id(s.m, mjOBJ_JOINT, detail::kCubeJointName);
       s.cube_qpos_adr = s.m->jnt_qposadr[joint];
       s.cube_dof_adr = s.m->jnt_dofadr[joint];
+      s.cube_body = s.m->jnt_bodyid[joint];
     }
   }
   ::mjModel* m = s.m;
@@ -785,6 +826,10 @@ loop::BackendStatus MujocoPlant::write(const VectorX& tau) noexcept {
   s.applyGripperForce();
   for (int k = 0; k < s.options.substeps; ++k) s.physicsStep();
   s.contactOutputs();
+  if (s.snapshot_contacts && --s.snapshot_countdown <= 0) {
+    s.snapshot_countdown = kContactSnapshotTicks;
+    s.snapshotContacts();
+  }
   // MuJoCo resets the state (to qpos0) when it meets a non-finite position, velocity or
   // acceleration: that is a diverged simulation, not a state to report. (It counts the
   // event after the reset, so the counters are cleared here to see the next one.)
@@ -795,6 +840,12 @@ loop::BackendStatus MujocoPlant::write(const VectorX& tau) noexcept {
     return loop::BackendStatus::kError;
   }
   return loop::BackendStatus::kOk;
+}
+
+void MujocoPlant::enableContactSnapshots() noexcept { impl_->snapshot_contacts = true; }
+
+std::uint64_t MujocoPlant::latestContacts(PlantContacts& out) const noexcept {
+  return impl_->contact_snapshots.load(out);
 }
 
 void MujocoPlant::stop() noexcept { impl_->tau_cmd.setZero(impl_->dof); }

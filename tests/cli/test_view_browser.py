@@ -188,7 +188,8 @@ def main():
         numbers = json.loads(devtools.evaluate(
             "JSON.stringify({ended: document.body.dataset.ended || '', "
             "ticks: $('ticks').textContent, max: $('position-max').textContent, "
-            "frames: $('frames').textContent, x: $('scene3d').dataset.eeX, "
+            "frames: $('frames').textContent, contacts: $('contacts').textContent, "
+            "arrows: document.body.dataset.contacts || '0', x: $('scene3d').dataset.eeX, "
             "y: $('scene3d').dataset.eeY})"))
         with open(shot, "wb") as f:
             f.write(base64.b64decode(devtools.call("Page.captureScreenshot", {"format": "png"})["data"]))

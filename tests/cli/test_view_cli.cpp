@@ -151,6 +151,47 @@ TEST(ViewCli, TeleopShowsTheFollowerTrackingTheLeadersTarget) {
   EXPECT_GT(moved, 0.01) << "the leader's target did not move";
 }
 
+// The simulator's contacts on the page: the cube on the table from the start, the fingers on
+// the cube while it is held (with the grasp's force, tens of N, not the cube's weight). In real
+// time (11.5 s): --fast would be over in half a second, a dozen frames.
+TEST(ViewCli, ContactForcesOfTheFingersOnTheCubeAndTheCubeOnTheTable) {
+  Background run({"run", "--robot", "fr3", "--scene", "table-cube", "--demo", "pick-and-place",
+                  "--view", "127.0.0.1:0", "--json"},
+                 "contacts");
+  const int port = run.port();
+  ASSERT_GT(port, 0);
+  test::WebSocketClient page(port);
+  ASSERT_NE(page.handshake(origin(port)).find(" 101 "), std::string::npos);
+  const json scene = next(page, "scene");
+  ASSERT_FALSE(scene.is_null());
+  const json& bodies = scene["geometry"]["bodies"];
+  const auto name = [&](const json& contact) {
+    return bodies.at(contact[6].get<std::size_t>())["name"].get<std::string>() + "|" +
+           bodies.at(contact[7].get<std::size_t>())["name"].get<std::string>();
+  };
+  int states = 0, resting = 0, held = 0;
+  double largest_grip = 0.0;
+  while (const auto message = page.receive(20000)) {
+    const json m = json::parse(*message);
+    if (m["type"] == "end") break;
+    if (m["type"] != "state" || !m.contains("contacts")) continue;
+    ++states;
+    const bool holding = m["grasp"] == "held";
+    for (const json& c : m["contacts"]) {
+      const std::string pair = name(c);
+      const double newtons = std::hypot(c[3].get<double>(), c[4].get<double>(), c[5].get<double>());
+      if (pair == "crisp_cube|world" && c[5].get<double>() > 0.0) ++resting;  // pushed up
+      if (holding && pair.rfind("crisp_cube|", 0) == 0 && pair.find("finger") != std::string::npos)
+        largest_grip = std::max(largest_grip, newtons), ++held;
+    }
+  }
+  ASSERT_EQ(run.process->wait(), 0) << readFile(run.err);
+  EXPECT_GE(states, 100);
+  EXPECT_GT(resting, 0) << "no contact of the cube on the table pushing it up";
+  EXPECT_GT(held, 0) << "no finger on the cube while it was held";
+  EXPECT_GT(largest_grip, 1.0) << "N";
+}
+
 std::filesystem::path makeLog(const std::filesystem::path& dir) {
   const std::filesystem::path log = dir / "run.csv";
   const test::CommandResult run = test::runShell(std::string(CRISP_BINARY) +

@@ -202,6 +202,11 @@ struct ViewServer::Impl {
     for (const auto& [wsi, page] : pages)
       if (page.last_frame < frame_number) ++skipped;
     frame_text = frame.format(record, ticks);
+    if (config.frame_extra) {
+      frame_text.pop_back();  // the closing brace, after the extra fields
+      config.frame_extra(frame_text);
+      frame_text += '}';
+    }
     ++frame_number;
     ++frames;
     lws_callback_on_writable_all_protocol(context, &protocols[0]);

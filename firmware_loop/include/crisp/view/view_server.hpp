@@ -50,6 +50,9 @@ struct ViewConfig {
   // Sent to every page after the scene, in order (a replay's frames: crisp view FILE). With
   // no state source (null), pages get nothing else but the replies and the end.
   std::vector<std::string> replay_messages;
+  // Adds fields to each state message (each with its leading comma), on the view's thread:
+  // what the loop's record does not hold (the simulator's contacts). Null: none.
+  std::function<void(std::string& fields)> frame_extra;
   ControlHandler control;  // null: read only (a page's requests are refused)
 };
 

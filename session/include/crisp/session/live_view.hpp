@@ -43,6 +43,11 @@ std::unique_ptr<view::ViewServer> openView(const Rig& rig, const loop::ControlLo
                                            const ViewChoice& choice, view::ControlHandler control,
                                            const nlohmann::json& teleop = nullptr);
 
+// The simulator's newest contacts as a state message's fields: "contacts": [[x, y, z, fx, fy,
+// fz, body, other], ...] (base frame, N: the force on `body`, sim/plant_contacts.hpp) and
+// "contacts_left_out"; nothing before the plant's first snapshot.
+void appendContacts(const sim::MujocoPlant& plant, std::string& fields);
+
 // The summary's "view": the URL and what the server counted.
 nlohmann::json viewReport(const view::ViewServer& server);
 

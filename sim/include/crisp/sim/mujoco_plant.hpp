@@ -42,6 +42,7 @@
 #include "crisp/control/parameters.hpp"
 #include "crisp/loop/backend.hpp"
 #include "crisp/model/model.hpp"
+#include "crisp/sim/plant_contacts.hpp"
 
 struct mjModel_;
 struct mjData_;
@@ -174,6 +175,14 @@ class MujocoPlant : public loop::Backend {
   // axes), e.g. a virtual operator's hand; held until changed. Call from the thread that
   // calls write(); does not allocate.
   void setExternalWrench(const Vector6& wrench) noexcept;
+
+  // Contacts for a viewer: once enabled (before the loop starts), every
+  // kContactSnapshotTicks-th write() stores the step's contacts (no allocation, a fixed
+  // array into a seqlock); latestContacts() reads the newest from any thread and returns how
+  // many were stored so far (0: none yet).
+  static constexpr int kContactSnapshotTicks = 10;
+  void enableContactSnapshots() noexcept;
+  std::uint64_t latestContacts(PlantContacts& out) const noexcept;
 
   // Diagnostics (outside the loop): the plant's true gravity torque at q, payload
   // included; and the MuJoCo model and data (e.g. to render).
