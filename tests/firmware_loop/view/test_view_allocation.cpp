@@ -1,7 +1,8 @@
 // The live view adds nothing to the heap on the loop thread: an FR3 loop on the MuJoCo plant
 // in real time while the view's server samples its state for three pages that read every
-// frame. Every malloc and operator new on the loop thread between its first and last tick
-// is counted.
+// frame, with the plant's contacts (the cube on the table) stored for the view every tenth
+// tick. Every malloc and operator new on the loop thread between its first and last tick is
+// counted.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -32,11 +33,13 @@ TEST(ViewAllocation, ThreePagesReadingAllocateNothingOnTheLoopThread) {
   sim::PlantOptions options;
   options.firmware_gravity_compensation = true;
   options.home = test::fr3Home();
+  options.scene = "table-cube";
   sim::MujocoPlant plant(test::robotFile("fr3", ".xml"), model, options);
   loop::BackendState initial;
   initial.q = test::fr3Home();
   initial.qd = VectorX::Zero(7);
   plant.configure(initial);
+  plant.enableContactSnapshots();
 
   loop::ControllerLaw law(controller);
   loop::LoopConfig config;
@@ -51,6 +54,12 @@ TEST(ViewAllocation, ThreePagesReadingAllocateNothingOnTheLoopThread) {
   view.page_dir = std::string(CRISP_DATA_DIR) + "/view";
   view.three_dir = CRISP_THREE_JS_DIR;
   view.scene_json = R"({"type":"scene"})";
+  std::atomic<int> contacts_seen{0};
+  view.frame_extra = [&plant, &contacts_seen](std::string& fields) {
+    sim::PlantContacts contacts;
+    if (plant.latestContacts(contacts) > 0 && contacts.count > 0) ++contacts_seen;
+    fields += ",\"contacts\":" + std::to_string(contacts.count);
+  };
   ViewServer server([&loop](loop::TickRecord& r) { return loop.latestState(r); }, view);
   server.start();
 
@@ -82,6 +91,7 @@ TEST(ViewAllocation, ThreePagesReadingAllocateNothingOnTheLoopThread) {
   EXPECT_EQ(loop.statistics().ticks, 1000u);
   for (int i = 0; i < 3; ++i) EXPECT_GE(states[i].load(), 10) << "page " << i;
   EXPECT_GE(server.statistics().sent, 30u);
+  EXPECT_GE(contacts_seen.load(), 10) << "frames with the cube's contacts";
 }
 
 }  // namespace
