@@ -149,15 +149,61 @@ function setUpControl(socket) {
   $("stop").addEventListener("click", () => socket.send(JSON.stringify({ type: "control", stop: true })));
 }
 
+// The cameras' panel: a canvas per camera of the scene's "cameras".
+function setUpCameras(cameras) {
+  if (!cameras || cameras.length === 0) return;
+  $("camera-panel").hidden = false;
+  for (const c of cameras) {
+    const figure = document.createElement("figure");
+    const canvas = document.createElement("canvas");
+    canvas.width = c.width;
+    canvas.height = c.height;
+    canvas.id = "camera-" + c.name;
+    canvas.style.width = Math.min(c.width, 200) + "px";
+    const caption = document.createElement("figcaption");
+    caption.id = "camera-caption-" + c.name;
+    caption.textContent = c.name;
+    figure.append(canvas, caption);
+    $("cameras").append(figure);
+  }
+}
+
+// A binary message: a camera's image (a uint32 header length, the JSON header, RGB rows).
+let imagesShown = 0;
+function showImage(buffer) {
+  const length = new DataView(buffer).getUint32(0, true);
+  const header = JSON.parse(new TextDecoder().decode(new Uint8Array(buffer, 4, length)));
+  const rgb = new Uint8Array(buffer, 4 + length);
+  const canvas = $("camera-" + header.name);
+  if (!canvas || rgb.length !== header.width * header.height * 3) return;
+  const context = canvas.getContext("2d");
+  const image = context.createImageData(header.width, header.height);
+  for (let i = 0, j = 0; i < rgb.length; i += 3, j += 4) {
+    image.data[j] = rgb[i];
+    image.data[j + 1] = rgb[i + 1];
+    image.data[j + 2] = rgb[i + 2];
+    image.data[j + 3] = 255;
+  }
+  context.putImageData(image, 0, 0);
+  $("camera-caption-" + header.name).textContent = `${header.name} at ${header.t.toFixed(2)} s`;
+  document.body.dataset.images = ++imagesShown;
+}
+
 function connect() {
   const socket = new WebSocket(`ws://${location.host}/ws`);
+  socket.binaryType = "arraybuffer";
   socket.onmessage = (event) => {
+    if (event.data instanceof ArrayBuffer) {
+      showImage(event.data);
+      return;
+    }
     const m = JSON.parse(event.data);
     if (m.type === "scene") {
       scene = m;
       $("robot").textContent = `${m.robot}: ${m.dof} joints, ${m.rate_hz} Hz, view ${m.frame_rate_hz} Hz`;
       arm.build(m);
       if (m.control) setUpControl(socket);
+      setUpCameras(m.cameras);
       if (m.replay) {
         replay = new ReplayPlayer(m.replay, showReplayFrame);
         banner(`replay of ${m.replay.file}: loading ${m.replay.frames} frames`, "connecting");

@@ -7,6 +7,7 @@
 
 #include "crisp/session/robot_catalog.hpp"
 #include "crisp/session/spec_error.hpp"
+#include "crisp/session/view_cameras.hpp"
 #include "crisp/sim/plant_geometry.hpp"
 
 namespace crisp::session {
@@ -144,13 +145,19 @@ std::unique_ptr<view::ViewServer> openView(const Rig& rig, const loop::ControlLo
   config.three_dir = threeJsDirectory();
   json scene = viewScene(rig, choice);
   scene["teleop"] = teleop;
-  config.scene_json = scene.dump();
   if (choice.control) config.control = std::move(control);
   if (rig.plant != nullptr) {
     sim::MujocoPlant* plant = rig.plant;
     plant->enableContactSnapshots();
     config.frame_extra = [plant](std::string& fields) { appendContacts(*plant, fields); };
   }
+  scene["cameras"] = json::array();
+  if (rig.plant != nullptr && !choice.cameras.empty()) {
+    auto cameras = std::make_shared<ViewCameras>(*rig.plant, choice.cameras, loop);
+    scene["cameras"] = cameras->description();
+    config.images = [cameras](view::ViewImages& images) { return cameras->newest(images); };
+  }
+  config.scene_json = scene.dump();
   try {
     return std::make_unique<view::ViewServer>(
         [&loop](loop::TickRecord& record) { return loop.latestState(record); }, config);
@@ -165,6 +172,7 @@ json viewReport(const view::ViewServer& server) {
           {"frames", s.frames},
           {"sent", s.sent},
           {"skipped", s.skipped},
+          {"images_sent", s.images_sent},
           {"refused", s.refused},
           {"control_applied", s.control_applied},
           {"control_refused", s.control_refused}};

@@ -194,8 +194,11 @@ RunSession::RunSession(Rig& rig, const SessionConfig& config)
       targets.stream && targets.stream_fd == 0, [this] { loop_->requestStop(); });
   memory_interval_s_ = config_.memory_interval_s;
   next_memory_sample_s_ = memory_interval_s_;
-  if (config_.view)
-    p.view = openView(rig, *loop_, *config_.view, [this](const std::string& message) {
+  if (config_.view) {
+    ViewChoice choice = *config_.view;
+    if (rig.plant != nullptr)  // the recording's cameras (it refuses them without a simulator)
+      choice.cameras = chooseCameras(rig.robot.cameras, config_.recording.cameras, rig.robot.name);
+    p.view = openView(rig, *loop_, choice, [this](const std::string& message) {
       std::string refusal = applyViewRequest(message, parts_->live.get(), [this] {
         parts_->view_stop = true;  // the view's thread: stop_cause_ is the caller's
         loop_->requestDampedStop();
@@ -204,6 +207,7 @@ RunSession::RunSession(Rig& rig, const SessionConfig& config)
         parts_->view_refusals.push_back(refusal);
       return refusal;
     });
+  }
 }
 
 std::string RunSession::viewUrl() const { return parts_->view ? parts_->view->url() : ""; }

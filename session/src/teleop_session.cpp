@@ -253,7 +253,11 @@ TeleopSession::TeleopSession(const TeleopConfig& config) : parts_(std::make_uniq
   if (c.view) {
     // The follower's parameters are not live here: a page may only stop both arms.
     Parts* parts = &p;
-    p.view = openView(follower, *p.follower_loop, *c.view,
+    ViewChoice choice = *c.view;
+    if (follower.plant != nullptr)
+      choice.cameras =
+          chooseCameras(follower.robot.cameras, c.recording.cameras, follower.robot.name);
+    p.view = openView(follower, *p.follower_loop, choice,
                       [parts, leader_loop, follower_loop](const std::string& message) {
                         return applyViewRequest(message, nullptr, [&] {
                           parts->view_stop = true;

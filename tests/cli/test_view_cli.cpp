@@ -9,8 +9,10 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -190,6 +192,64 @@ TEST(ViewCli, ContactForcesOfTheFingersOnTheCubeAndTheCubeOnTheTable) {
   EXPECT_GT(resting, 0) << "no contact of the cube on the table pushing it up";
   EXPECT_GT(held, 0) << "no finger on the cube while it was held";
   EXPECT_GT(largest_grip, 1.0) << "N";
+}
+
+// The run's cameras (--camera, here those of the recording) on the page: binary messages of
+// each camera's RGB image as the scene describes it, of the state at their time, a few a
+// second beside the states.
+TEST(ViewCli, TheRunsCamerasImagesReachThePageBesideTheStates) {
+  const auto dir = test::freshDirectory("view_cameras");
+  Background run(
+      {"run",         "--robot",    "fr3",   "--scene",           "table-cube", "--demo",
+       "step",        "--duration", "4",     "--record-episodes", dir.string(), "--episode-length",
+       "4",           "--camera",   "wrist", "--camera",          "front",      "--view",
+       "127.0.0.1:0", "--json"},
+      "cameras");
+  const int port = run.port();
+  ASSERT_GT(port, 0);
+  test::WebSocketClient page(port);
+  ASSERT_NE(page.handshake(origin(port)).find(" 101 "), std::string::npos);
+  const json scene = next(page, "scene");
+  ASSERT_FALSE(scene.is_null());
+  ASSERT_EQ(scene["cameras"].size(), 2u);
+  EXPECT_EQ(scene["cameras"][1]["name"], "front");
+  const int width = scene["cameras"][1]["width"], height = scene["cameras"][1]["height"];
+  EXPECT_EQ(width, 224);  // the preset's size (at most 320 wide for the view)
+  int states = 0, images = 0, front = 0;
+  double last_t = -1.0;
+  std::size_t front_colours = 0;
+  while (const auto message = page.receive(20000)) {
+    if (!message->empty() && message->front() == '{') {
+      const json m = json::parse(*message);
+      if (m["type"] == "end") break;
+      if (m["type"] == "state") ++states;
+      continue;
+    }
+    ASSERT_GE(message->size(), 4u);
+    const auto length = static_cast<std::size_t>(static_cast<unsigned char>((*message)[0])) |
+                        static_cast<std::size_t>(static_cast<unsigned char>((*message)[1])) << 8;
+    const json header = json::parse(message->substr(4, length));
+    ++images;
+    if (header["name"] != "front") continue;
+    ++front;
+    EXPECT_EQ(header["width"], width);
+    EXPECT_EQ(header["height"], height);
+    ASSERT_EQ(message->size(), 4 + length + static_cast<std::size_t>(3 * width * height));
+    EXPECT_GT(header["t"].get<double>(), last_t);
+    last_t = header["t"];
+    std::set<std::string> colours;
+    for (std::size_t p = 4 + length; p + 3 <= message->size(); p += 3 * 97)
+      colours.insert(message->substr(p, 3));
+    front_colours = std::max(front_colours, colours.size());
+  }
+  ASSERT_EQ(run.process->wait(), 0) << readFile(run.err);
+  const json summary = json::parse(run.process->out());
+  std::cout << "states " << states << ", images " << images << " (front " << front << "), view "
+            << summary["view"].dump() << "\n";
+  EXPECT_GE(states, 60);  // 4 s at 30 Hz, a loaded machine's page reader aside
+  EXPECT_GE(front, 5);    // 4 s at 5 a second
+  EXPECT_EQ(summary["view"]["images_sent"].get<int>(), images);
+  EXPECT_GT(front_colours, 20u) << "the front camera's image is blank";
 }
 
 std::filesystem::path makeLog(const std::filesystem::path& dir) {

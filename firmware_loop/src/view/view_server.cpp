@@ -77,7 +77,9 @@ struct ViewServer::Impl {
   struct Page {
     std::uint64_t last_frame = 0;  // the frame number this page got last
     bool scene_sent = false;
-    std::size_t replay_sent = 0;  // of config.replay_messages
+    std::size_t replay_sent = 0;     // of config.replay_messages
+    std::uint64_t image_number = 0;  // the camera images it has all of
+    std::size_t image_next = 0;      // the next camera of images.number to send
     bool ended = false;
     std::string reply;     // an answer to its control message, not yet sent
     std::string incoming;  // a message arriving in fragments
@@ -110,9 +112,10 @@ struct ViewServer::Impl {
   loop::TickRecord record;
   std::vector<unsigned char> out;
   std::map<lws*, Page> pages;
+  ViewImages images;
 
   std::atomic<std::uint64_t> frames{0}, sent{0}, skipped{0}, refused{0}, applied{0},
-      control_refused{0};
+      control_refused{0}, images_sent{0};
   std::atomic<int> page_count{0};
 
   bool admit(lws* wsi) {
@@ -127,12 +130,13 @@ struct ViewServer::Impl {
     return false;
   }
 
-  // One message per writable callback (libwebsockets' rule); false: close the page.
-  bool send(lws* wsi, const std::string& text) {
+  // One message per writable callback (libwebsockets' rule); false: close the page. What the
+  // socket does not take at once libwebsockets keeps (this one message) and calls the page
+  // writable again only when it is gone.
+  bool send(lws* wsi, const std::string& text, lws_write_protocol kind = LWS_WRITE_TEXT) {
     out.resize(LWS_PRE + text.size());
     std::memcpy(out.data() + LWS_PRE, text.data(), text.size());
-    return lws_write(wsi, out.data() + LWS_PRE, text.size(), LWS_WRITE_TEXT) >=
-           static_cast<int>(text.size());
+    return lws_write(wsi, out.data() + LWS_PRE, text.size(), kind) >= static_cast<int>(text.size());
   }
 
   int writable(lws* wsi) {
@@ -152,6 +156,14 @@ struct ViewServer::Impl {
       ok = send(wsi, frame_text);
       page.last_frame = frame_number;
       ++sent;
+    } else if (page.image_number < images.number && !images.messages.empty() && !stopping) {
+      if (page.image_next >= images.messages.size()) page.image_next = 0;  // a newer set
+      ok = send(wsi, images.messages[page.image_next++], LWS_WRITE_BINARY);
+      ++images_sent;
+      if (page.image_next == images.messages.size()) {
+        page.image_number = images.number;
+        page.image_next = 0;
+      }
     } else if (stopping && !page.ended) {
       ok = send(wsi, "{\"type\":\"end\"}");
       page.ended = true;
@@ -194,6 +206,8 @@ struct ViewServer::Impl {
   }
 
   void sample() {
+    if (config.images && config.images(images))
+      lws_callback_on_writable_all_protocol(context, &protocols[0]);
     if (!state) return;  // a replay: its frames went out after the scene
     const std::uint64_t ticks = state(record);
     if (ticks == 0 || ticks == last_ticks) return;
@@ -363,6 +377,7 @@ ViewStatistics ViewServer::statistics() const noexcept {
   v.frames = s.frames;
   v.sent = s.sent;
   v.skipped = s.skipped;
+  v.images_sent = s.images_sent;
   v.refused = s.refused;
   v.control_applied = s.applied;
   v.control_refused = s.control_refused;

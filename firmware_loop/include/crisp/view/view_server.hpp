@@ -41,6 +41,17 @@ using StateSource = std::function<std::uint64_t(loop::TickRecord&)>;
 // when applied. Called on the view's thread.
 using ControlHandler = std::function<std::string(const std::string& message)>;
 
+// The newest images of the run's cameras (--camera), one binary message per camera (a
+// little-endian uint32 header length, the header's JSON {"camera", "name", "width", "height",
+// "t"}, then height x width x 3 bytes of RGB, rows from the top), and their number.
+struct ViewImages {
+  std::uint64_t number = 0;  // 0: none yet
+  std::vector<std::string> messages;
+};
+// Called on the view's thread at its frame rate: replaces `newest` when it has newer images
+// (true), else leaves it.
+using ImageSource = std::function<bool(ViewImages& newest)>;
+
 struct ViewConfig {
   ViewAddress address;
   double frame_rate_hz = 30.0;
@@ -53,14 +64,18 @@ struct ViewConfig {
   // Adds fields to each state message (each with its leading comma), on the view's thread:
   // what the loop's record does not hold (the simulator's contacts). Null: none.
   std::function<void(std::string& fields)> frame_extra;
+  // The cameras' images, sent to each page as it can take them (a page that is not reading
+  // gets the newest later, never a queue). Null: no cameras.
+  ImageSource images;
   ControlHandler control;  // null: read only (a page's requests are refused)
 };
 
 struct ViewStatistics {
-  std::uint64_t frames = 0;   // states sampled and formatted
-  std::uint64_t sent = 0;     // frames written to pages
-  std::uint64_t skipped = 0;  // frames a page was not ready for (lost, never queued)
-  std::uint64_t refused = 0;  // WebSocket handshakes refused (origin, path)
+  std::uint64_t frames = 0;       // states sampled and formatted
+  std::uint64_t sent = 0;         // frames written to pages
+  std::uint64_t skipped = 0;      // frames a page was not ready for (lost, never queued)
+  std::uint64_t images_sent = 0;  // camera images written to pages
+  std::uint64_t refused = 0;      // WebSocket handshakes refused (origin, path)
   std::uint64_t control_applied = 0;
   std::uint64_t control_refused = 0;
   int pages = 0;  // connected now

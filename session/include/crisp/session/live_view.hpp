@@ -7,8 +7,10 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "crisp/loop/control_loop.hpp"
+#include "crisp/session/camera_description.hpp"
 #include "crisp/session/live_parameters.hpp"
 #include "crisp/session/rig.hpp"
 #include "crisp/view/view_address.hpp"
@@ -20,6 +22,9 @@ struct ViewChoice {
   view::ViewAddress address;
   bool control = false;  // --view-control
   double frame_rate_hz = 30.0;
+  // The run's cameras (--camera, chosen for the recording): rendered for the page as well,
+  // at its own size and rate (view_cameras.hpp). Empty: none.
+  std::vector<CameraDescription> cameras;
 };
 
 // The page's folder (DATA_DIR/view) and three.js's (CRISP_THREE_JS_DIR, Debian's libjs-three).
