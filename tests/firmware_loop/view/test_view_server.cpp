@@ -238,6 +238,48 @@ TEST(ViewServer, APageThatStopsReadingLosesFramesNotMemory) {
   EXPECT_LT(rss_after - rss_before, 400) << "kB";
 }
 
+// Camera images (150 kB each, a new one every frame) to a page that stops reading: it keeps
+// at most the one message in flight, the reading page gets the images, and the memory does
+// not grow with the images the stopped page misses (200 of them would be 30 MB).
+TEST(ViewServer, APageThatStopsReadingGetsNoQueueOfImages) {
+  auto state = std::make_shared<CountingState>();
+  ViewConfig config = testConfig(200.0);
+  constexpr std::size_t kImageBytes = 150000;
+  std::uint64_t made = 0;  // the view's thread's
+  config.images = [&made](ViewImages& newest) {
+    newest.number = ++made;
+    newest.messages.assign(1, std::string(kImageBytes, static_cast<char>(made)));
+    return true;
+  };
+  ViewServer server([state](loop::TickRecord& r) { return (*state)(r); }, config);
+  server.start();
+  test::WebSocketClient stuck(server.port(), 4096);
+  ASSERT_NE(stuck.handshake(origin(server)).find(" 101 "), std::string::npos);
+  test::WebSocketClient reading(server.port());
+  ASSERT_NE(reading.handshake(origin(server)).find(" 101 "), std::string::npos);
+  int images = 0;
+  const auto read = [&](int count) {
+    for (int i = 0; i < count; ++i) {
+      const auto message = reading.receive();
+      ASSERT_TRUE(message);
+      if (message->size() == kImageBytes) ++images;
+    }
+  };
+  read(200);
+  const long rss_before = residentKb();
+  const ViewStatistics before = server.statistics();
+  const int images_before = images;
+  read(600);
+  const ViewStatistics after = server.statistics();
+  const long rss_after = residentKb();
+  EXPECT_GE(images - images_before, 100);
+  EXPECT_EQ(after.pages, 2);
+  // What the server sent is what the reading page read, give or take the one in flight each.
+  EXPECT_LE(after.images_sent - before.images_sent,
+            static_cast<std::uint64_t>(images - images_before) + 2u);
+  EXPECT_LT(rss_after - rss_before, 2000) << "kB";
+}
+
 TEST(ViewServer, APortInUseOrAnAddressNotOfThisMachineIsAClearError) {
   auto state = std::make_shared<CountingState>();
   ViewServer first([state](loop::TickRecord& r) { return (*state)(r); }, testConfig());
