@@ -46,6 +46,10 @@ refuse "another subcommand's option" --leader-preset run --lead
 expect "robot names after --robot" fr3 run --robot ""
 expect "robot names after --robot" iiwa14 run --duration 3 --robot i
 refuse "no robot names after a file option" fr3 identify-friction --out ""
+expect "the replay command" view vi
+expect "option of view" --demo view run.csv --de
+expect "robot names after view --robot" fr3 view run.csv --robot ""
+expect "the live view on teleop" --view-control teleop fr3:sim fr3:sim --view-c
 
 # Every subcommand `crisp --help` lists is offered.
 while read -r name; do
