@@ -56,8 +56,16 @@ int viewCommand(const ViewOptions& o) {
   config.frame_rate_hz = choice.frame_rate_hz;
   config.page_dir = session::viewPageDirectory();
   config.three_dir = session::threeJsDirectory();
-  config.scene_json = scene.dump();
   config.replay_messages = session::replayMessages(file);
+  scene["cameras"] = nlohmann::json::array();
+  for (const record::ImageStream& c : file.images)
+    scene["cameras"].push_back({{"name", c.name}, {"width", c.width}, {"height", c.height}});
+  config.scene_json = scene.dump();
+  // A demo's camera frames, read from the file as the page asks for them.
+  if (!file.images.empty())
+    config.read_request = [&file](const std::string& message, std::string& reply, bool& binary) {
+      return session::answerImageRequest(file, message, reply, binary);
+    };
   std::unique_ptr<view::ViewServer> server;
   try {
     server = std::make_unique<view::ViewServer>(nullptr, config);

@@ -59,6 +59,7 @@ function showReplayFrame(all, index, jumped) {
   display(all[index]);
   const ended = index === all.length - 1;
   document.body.dataset.replayIndex = index;
+  requestReplayImages(index);
   if (ended) banner(`replay: the end of ${scene.replay.file}`, "ended");
 }
 
@@ -153,6 +154,7 @@ function setUpControl(socket) {
 function setUpCameras(cameras) {
   if (!cameras || cameras.length === 0) return;
   $("camera-panel").hidden = false;
+  if (scene.replay) $("camera-heading").textContent = "Cameras (the file's frames)";
   for (const c of cameras) {
     const figure = document.createElement("figure");
     const canvas = document.createElement("canvas");
@@ -166,6 +168,26 @@ function setUpCameras(cameras) {
     figure.append(canvas, caption);
     $("cameras").append(figure);
   }
+}
+
+// A replay's camera frames, asked of the server for the frame shown: one request in flight
+// per camera, the newest frame asked again when its answer comes.
+let socket = null;
+const imageWanted = {}, imageAsked = {};
+function requestReplayImages(index) {
+  for (const c of scene.cameras || []) {
+    imageWanted[c.name] = index;
+    if (imageAsked[c.name] === undefined) askImage(c.name);
+  }
+}
+function askImage(name) {
+  imageAsked[name] = imageWanted[name];
+  socket.send(JSON.stringify({ type: "image", camera: name, frame: imageWanted[name] }));
+}
+function imageArrived(name) {
+  if (!scene.replay) return;
+  if (imageWanted[name] !== imageAsked[name]) askImage(name);
+  else delete imageAsked[name];
 }
 
 // A binary message: a camera's image (a uint32 header length, the JSON header, RGB rows).
@@ -187,10 +209,11 @@ function showImage(buffer) {
   context.putImageData(image, 0, 0);
   $("camera-caption-" + header.name).textContent = `${header.name} at ${header.t.toFixed(2)} s`;
   document.body.dataset.images = ++imagesShown;
+  imageArrived(header.name);
 }
 
 function connect() {
-  const socket = new WebSocket(`ws://${location.host}/ws`);
+  socket = new WebSocket(`ws://${location.host}/ws`);
   socket.binaryType = "arraybuffer";
   socket.onmessage = (event) => {
     if (event.data instanceof ArrayBuffer) {
@@ -217,6 +240,9 @@ function connect() {
       document.body.dataset.ended = "yes";
       banner(replay ? "the viewer stopped (crisp view ended)"
                     : `the run ended after ${latest ? latest.ticks : 0} ticks`, "ended");
+    } else if (m.type === "reply" && scene.replay) {  // an image the file could not give
+      for (const name of Object.keys(imageAsked)) delete imageAsked[name];
+      document.body.dataset.imageError = m.error;
     } else if (m.type === "reply") {
       $("reply").textContent = m.ok ? "applied" : "refused: " + m.error;
     }

@@ -9,6 +9,7 @@
 #include "crisp/loop/log_reader.hpp"
 #include "crisp/record/episode_reader.hpp"
 #include "crisp/session/spec_error.hpp"
+#include "crisp/session/view_cameras.hpp"
 #include "crisp/view/view_frame.hpp"
 
 namespace crisp::session {
@@ -117,6 +118,41 @@ std::vector<std::string> replayMessages(const ReplayFile& file) {
     messages.push_back(std::move(text));
   }
   return messages;
+}
+
+bool answerImageRequest(const ReplayFile& file, const std::string& message, std::string& reply,
+                        bool& binary) {
+  nlohmann::json request;
+  try {
+    request = nlohmann::json::parse(message);
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
+  if (!request.is_object() || request.value("type", "") != "image") return false;
+  const auto refuse = [&](const std::string& why) {
+    reply = nlohmann::json{{"type", "reply"}, {"ok", false}, {"error", why}}.dump();
+    binary = false;
+    return true;
+  };
+  const std::string name = request.value("camera", "");
+  const auto stream = std::find_if(file.images.begin(), file.images.end(),
+                                   [&](const record::ImageStream& s) { return s.name == name; });
+  if (stream == file.images.end()) return refuse("no camera '" + name + "' in " + file.path);
+  if (!request.contains("frame") || !request["frame"].is_number_unsigned() ||
+      request["frame"].get<std::size_t>() >= file.frames.size())
+    return refuse("\"frame\" must be a frame's index, 0 to " +
+                  std::to_string(file.frames.size() - 1));
+  const std::size_t frame = request["frame"];
+  std::vector<std::uint8_t> rgb(stream->bytes());
+  try {
+    record::readEpisodeImage(file.path, file.demo, *stream, frame, rgb.data());
+  } catch (const std::exception& e) {
+    return refuse(e.what());
+  }
+  reply = cameraImageMessage(static_cast<std::size_t>(stream - file.images.begin()), stream->name,
+                             stream->width, stream->height, file.frames[frame].t, rgb.data());
+  binary = true;
+  return true;
 }
 
 }  // namespace crisp::session

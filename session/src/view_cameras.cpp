@@ -25,6 +25,22 @@ std::vector<sim::RenderCamera> viewSizes(const std::vector<CameraDescription>& c
 
 }  // namespace
 
+std::string cameraImageMessage(std::size_t camera, const std::string& name, int width, int height,
+                               double t, const std::uint8_t* rgb) {
+  const std::string header = nlohmann::json{
+      {"camera", camera},
+      {"name", name},
+      {"width", width},
+      {"height", height},
+      {"t", t}}.dump();
+  std::string message(4, '\0');
+  const auto length = static_cast<std::uint32_t>(header.size());
+  for (int b = 0; b < 4; ++b) message[b] = static_cast<char>((length >> (8 * b)) & 0xff);
+  message += header;
+  message.append(reinterpret_cast<const char*>(rgb), static_cast<std::size_t>(3) * width * height);
+  return message;
+}
+
 ViewCameras::ViewCameras(const sim::MujocoPlant& plant,
                          const std::vector<CameraDescription>& cameras,
                          const loop::ControlLoop& loop)
@@ -62,18 +78,7 @@ void ViewCameras::run() {
       const sim::RenderCamera& c = cameras_[i];
       rgb.resize(static_cast<std::size_t>(3) * c.width * c.height);
       if (!renderer_->render(i, rgb.data())) return;  // no GL context on this thread: no images
-      const std::string header = nlohmann::json{
-          {"camera", i},
-          {"name", c.name},
-          {"width", c.width},
-          {"height", c.height},
-          {"t", record.t}}.dump();
-      std::string message(4, '\0');
-      const auto length = static_cast<std::uint32_t>(header.size());
-      for (int b = 0; b < 4; ++b) message[b] = static_cast<char>((length >> (8 * b)) & 0xff);
-      message += header;
-      message.append(reinterpret_cast<const char*>(rgb.data()), rgb.size());
-      messages.push_back(std::move(message));
+      messages.push_back(cameraImageMessage(i, c.name, c.width, c.height, record.t, rgb.data()));
     }
     std::lock_guard<std::mutex> lock(mutex_);
     latest_.messages = std::move(messages);

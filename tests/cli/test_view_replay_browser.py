@@ -4,7 +4,8 @@ of a log CSV (from `crisp run --log`) and of an episode file's demo (from `crisp
 the DevTools protocol. The page must show the file's own ticks: at the slider's end the log's
 last row (its tick + 1 = its rows, its t) and the demo's last sample (its tick and time, read
 back with h5py); the slider moves time (its middle shows the frame there, the arm drawn where
-the page puts its end effector); play moves time forward and pause holds it.
+the page puts its end effector, and the demo's camera image of that frame, pixel for pixel as
+the file has it); play moves time forward and pause holds it.
 
 Usage: test_view_replay_browser.py CRISP_BINARY OUTPUT_DIR"""
 import base64
@@ -98,7 +99,8 @@ def screenshot(devtools, path):
         f.write(base64.b64decode(devtools.call("Page.captureScreenshot", {"format": "png"})["data"]))
 
 
-def replay_in_browser(chromium, crisp, out_dir, name, args, first_t, last_tick, last_t, period):
+def replay_in_browser(chromium, crisp, out_dir, name, args, first_t, last_tick, last_t, period,
+                      camera=None):
     """Opens the replay, checks the slider's end, its middle, play and pause; returns the page's
     frame count."""
     view, url = start_view(crisp, args)
@@ -121,6 +123,22 @@ def replay_in_browser(chromium, crisp, out_dir, name, args, first_t, last_tick, 
         expected = first_t + (last_t - first_t) * middle_index / (frames - 1)
         check(abs(t_middle - expected) < 2 * period,
               f"{name}: the slider's middle frame is at {t_middle} s, not near {expected:.3f} s")
+        if camera is not None:
+            camera_name, frames_rgb = camera
+            caption = f"{camera_name} at {t_middle:.2f} s"
+            shown = wait_for(devtools, f"$('camera-caption-{camera_name}').textContent === '{caption}'", 20)
+            got = devtools.evaluate(f"$('camera-caption-{camera_name}').textContent")
+            check(shown, f"{name}: the camera's image of the frame did not come ({got})")
+            pixels = devtools.evaluate(
+                f"(() => {{ const c = $('camera-{camera_name}'); return Array.from(c.getContext('2d')"
+                ".getImageData(0, 0, c.width, c.height).data); })()")
+            expected = frames_rgb[middle_index]
+            height, width = expected.shape[0], expected.shape[1]
+            differences = sum(abs(pixels[4 * (y * width + x) + k] - int(expected[y, x, k]))
+                              for y in range(0, height, 4) for x in range(0, width, 4) for k in range(3))
+            print(f"{name}: camera {camera_name} at frame {middle_index}: {caption}; "
+                  f"sum of |page - file| over sampled pixels: {differences}")
+            check(shown and differences == 0, f"{name}: the page's camera image is not the file's frame")
         shot = os.path.join(out_dir, f"replay-{name}.png")
         screenshot(devtools, shot)
         fraction, colours = arm_at_end_effector(shot, middle)
@@ -176,14 +194,16 @@ def main():
 
     subprocess.run([crisp, "record", "--robot", "fr3", "--scene", "table-cube", "--demo", "figure-eight",
                     "--fast", "--duration", "5", "--out", episodes, "--episode-length", "2",
-                    "--episodes", "2"], capture_output=True, text=True, check=True)
+                    "--episodes", "2", "--camera", "front"], capture_output=True, text=True, check=True)
     path = glob.glob(os.path.join(episodes, "*.hdf5"))[0]
     import h5py
     with h5py.File(path, "r") as f:
         ticks = f["data/demo_1/ticks"][:]
         stamps = f["data/demo_1/timestamps"][:]
+        images = f["data/demo_1/obs/front_image"][:]
     frames = replay_in_browser(chromium, crisp, out_dir, "episode", [path, "--demo", "demo_1"],
-                               float(stamps[0]), int(ticks[-1]), float(stamps[-1]), 1 / 30)
+                               float(stamps[0]), int(ticks[-1]), float(stamps[-1]), 1 / 30,
+                               camera=("front", images))
     check(frames == len(ticks), f"episode: {frames} frames for {len(ticks)} samples")
     print("failures:", len(failures))
     return 1 if failures else 0

@@ -81,7 +81,8 @@ struct ViewServer::Impl {
     std::uint64_t image_number = 0;  // the camera images it has all of
     std::size_t image_next = 0;      // the next camera of images.number to send
     bool ended = false;
-    std::string reply;     // an answer to its control message, not yet sent
+    std::string reply;  // an answer to its control message, not yet sent
+    bool reply_binary = false;
     std::string incoming;  // a message arriving in fragments
   };
   struct Timer {
@@ -148,7 +149,7 @@ struct ViewServer::Impl {
       ok = send(wsi, config.scene_json);
       page.scene_sent = true;
     } else if (!page.reply.empty()) {
-      ok = send(wsi, page.reply);
+      ok = send(wsi, page.reply, page.reply_binary ? LWS_WRITE_BINARY : LWS_WRITE_TEXT);
       page.reply.clear();
     } else if (page.replay_sent < config.replay_messages.size()) {
       ok = send(wsi, config.replay_messages[page.replay_sent++]);
@@ -185,6 +186,16 @@ struct ViewServer::Impl {
     if (page.incoming.size() + len <= kMaxIncoming)
       page.incoming.append(static_cast<const char*>(in), len);
     if (!lws_is_final_fragment(wsi) || lws_remaining_packet_payload(wsi) > 0) return;
+    std::string answer;
+    bool binary = false;
+    if (config.read_request && page.incoming.size() < kMaxIncoming &&
+        config.read_request(page.incoming, answer, binary)) {
+      page.incoming.clear();
+      page.reply = std::move(answer);
+      page.reply_binary = binary;
+      lws_callback_on_writable(wsi);
+      return;
+    }
     std::string refusal;
     if (!config.control) {
       refusal = "the view is read only (--view-control lets the page change the run)";
@@ -202,6 +213,7 @@ struct ViewServer::Impl {
     nlohmann::json reply = {{"type", "reply"}, {"ok", refusal.empty()}};
     if (!refusal.empty()) reply["error"] = refusal;
     page.reply = reply.dump();
+    page.reply_binary = false;
     lws_callback_on_writable(wsi);
   }
 

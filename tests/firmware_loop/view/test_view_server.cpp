@@ -230,8 +230,9 @@ TEST(ViewServer, APageThatStopsReadingLosesFramesNotMemory) {
   readFrames(1500);
   const ViewStatistics after = server.statistics();
   const long rss_after = residentKb();
-  // Every new frame reached the reading page, none the stuck one.
-  EXPECT_GE(after.frames - before.frames, 1500u);
+  // Every new frame reached the reading page, none the stuck one. (Some of the 1500 read were
+  // sampled before `before`: in flight in the sockets, up to 64 kB of them.)
+  EXPECT_GE(after.frames - before.frames, 1400u);
   EXPECT_GE(after.skipped, before.skipped + 1000u);
   EXPECT_EQ(after.pages, 2);
   // 1500 frames of about 600 bytes queued would be 900 kB: nothing like it grew.

@@ -37,6 +37,11 @@ class ViewError : public std::runtime_error {
 // Reads the newest state into the record; returns the number of ticks published so far
 // (ControlLoop::latestState).
 using StateSource = std::function<std::uint64_t(loop::TickRecord&)>;
+// A page's request for something to read, in any mode (a replay's camera images): returns
+// false when the message is not such a request, else writes the answer (binary or text) to
+// `reply`. Called on the view's thread.
+using ReadRequestHandler =
+    std::function<bool(const std::string& message, std::string& reply, bool& binary)>;
 // A page's control message (JSON text, --view-control): returns why it was refused, empty
 // when applied. Called on the view's thread.
 using ControlHandler = std::function<std::string(const std::string& message)>;
@@ -67,7 +72,8 @@ struct ViewConfig {
   // The cameras' images, sent to each page as it can take them (a page that is not reading
   // gets the newest later, never a queue). Null: no cameras.
   ImageSource images;
-  ControlHandler control;  // null: read only (a page's requests are refused)
+  ControlHandler control;           // null: read only (a page's requests are refused)
+  ReadRequestHandler read_request;  // null: none
 };
 
 struct ViewStatistics {

@@ -38,4 +38,10 @@ nlohmann::json replayDescription(const ReplayFile& file);
 // "frames": [state, ...]} in batches (a page takes one at a time), the last with "last": true.
 std::vector<std::string> replayMessages(const ReplayFile& file);
 
+// A page's {"type": "image", "camera": NAME, "frame": K}: the demo's frame K of that camera as
+// a binary message (view_cameras.hpp's cameraImageMessage), or a text {"type": "reply", "ok":
+// false, "error": ...} naming what is wrong. False for any other message.
+bool answerImageRequest(const ReplayFile& file, const std::string& message, std::string& reply,
+                        bool& binary);
+
 }  // namespace crisp::session

@@ -17,6 +17,11 @@
 
 namespace crisp::session {
 
+// A camera's image as the page takes it: a binary message of a little-endian uint32 header
+// length, the header's JSON {"camera", "name", "width", "height", "t"}, then the RGB rows.
+std::string cameraImageMessage(std::size_t camera, const std::string& name, int width, int height,
+                               double t, const std::uint8_t* rgb);
+
 inline constexpr double kViewCameraRateHz = 5.0;
 inline constexpr int kMaxViewCameraWidth = 320;
 
