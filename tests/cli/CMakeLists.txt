@@ -94,7 +94,9 @@ crisp_add_binary_test(test_pick_and_place_cli test_pick_and_place_cli.cpp)
 
 # The live view through the binary without a browser: --view-control's validation, another
 # site's page refused, teleop --view, crisp view FILE's frames and its errors for bad files.
-crisp_add_binary_test(test_view_cli test_view_cli.cpp ${CMAKE_SOURCE_DIR}/cli/src/child_process.cpp)
+# It renders the simulator's cameras (--camera): Mesa's leaks at exit, as for test_camera_cli.
+crisp_add_binary_test(test_view_cli test_view_cli.cpp ${CMAKE_SOURCE_DIR}/cli/src/child_process.cpp
+                      ${CRISP_RENDERING_TEST_ENVIRONMENT})
 target_include_directories(test_view_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli/src)
 target_link_libraries(test_view_cli PRIVATE crisp::core)
 

@@ -232,6 +232,10 @@ def main():
     # The end effector's point is between the fingers: the hand and fingers around it.
     check(at_hand >= 0.15, "no arm where the page put the end effector")
     check(in_sky == 0.0, "the sky's corner is not background")
+    # The cube rests on the table: its contacts are drawn (table-cube's table is a world geom).
+    print("contacts on the page:", numbers["contacts"], "| arrows drawn:", numbers["arrows"])
+    check(int(numbers["arrows"]) >= 1 and "crisp_cube-world" in numbers["contacts"],
+          "the cube's contacts with the table are not drawn")
     print("failures:", len(failures), "screenshot:", shot)
     return 1 if failures else 0
 
