@@ -1,9 +1,13 @@
 #include "crisp/session/live_view.hpp"
 
+#include <fmt/format.h>
+
 #include <filesystem>
+#include <iterator>
 
 #include "crisp/session/robot_catalog.hpp"
 #include "crisp/session/spec_error.hpp"
+#include "crisp/session/view_cameras.hpp"
 #include "crisp/sim/plant_geometry.hpp"
 
 namespace crisp::session {
@@ -56,6 +60,20 @@ json geometryJson(const sim::PlantGeometry& g) {
 }
 
 }  // namespace
+
+void appendContacts(const sim::MujocoPlant& plant, std::string& fields) {
+  sim::PlantContacts c;
+  if (plant.latestContacts(c) == 0) return;
+  auto out = std::back_inserter(fields);
+  fmt::format_to(out, ",\"contacts\":[");
+  for (int i = 0; i < c.count; ++i) {
+    const sim::PlantContact& k = c.contacts[i];
+    fmt::format_to(out, "{}[{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{},{}]", i > 0 ? "," : "",
+                   k.position[0], k.position[1], k.position[2], k.force[0], k.force[1], k.force[2],
+                   k.body, k.other);
+  }
+  fmt::format_to(out, "],\"contacts_left_out\":{}", c.left_out);
+}
 
 std::string viewPageDirectory() {
   return (std::filesystem::path(dataDirectory()) / "view").string();
@@ -118,14 +136,28 @@ std::string applyViewRequest(const std::string& message, LiveParameters* live,
 }
 
 std::unique_ptr<view::ViewServer> openView(const Rig& rig, const loop::ControlLoop& loop,
-                                           const ViewChoice& choice, view::ControlHandler control) {
+                                           const ViewChoice& choice, view::ControlHandler control,
+                                           const json& teleop) {
   view::ViewConfig config;
   config.address = choice.address;
   config.frame_rate_hz = choice.frame_rate_hz;
   config.page_dir = viewPageDirectory();
   config.three_dir = threeJsDirectory();
-  config.scene_json = viewScene(rig, choice).dump();
+  json scene = viewScene(rig, choice);
+  scene["teleop"] = teleop;
   if (choice.control) config.control = std::move(control);
+  if (rig.plant != nullptr) {
+    sim::MujocoPlant* plant = rig.plant;
+    plant->enableContactSnapshots();
+    config.frame_extra = [plant](std::string& fields) { appendContacts(*plant, fields); };
+  }
+  scene["cameras"] = json::array();
+  if (rig.plant != nullptr && !choice.cameras.empty()) {
+    auto cameras = std::make_shared<ViewCameras>(*rig.plant, choice.cameras, loop);
+    scene["cameras"] = cameras->description();
+    config.images = [cameras](view::ViewImages& images) { return cameras->newest(images); };
+  }
+  config.scene_json = scene.dump();
   try {
     return std::make_unique<view::ViewServer>(
         [&loop](loop::TickRecord& record) { return loop.latestState(record); }, config);
@@ -140,6 +172,7 @@ json viewReport(const view::ViewServer& server) {
           {"frames", s.frames},
           {"sent", s.sent},
           {"skipped", s.skipped},
+          {"images_sent", s.images_sent},
           {"refused", s.refused},
           {"control_applied", s.control_applied},
           {"control_refused", s.control_refused}};

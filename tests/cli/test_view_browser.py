@@ -188,7 +188,8 @@ def main():
         numbers = json.loads(devtools.evaluate(
             "JSON.stringify({ended: document.body.dataset.ended || '', "
             "ticks: $('ticks').textContent, max: $('position-max').textContent, "
-            "frames: $('frames').textContent, x: $('scene3d').dataset.eeX, "
+            "frames: $('frames').textContent, contacts: $('contacts').textContent, "
+            "arrows: document.body.dataset.contacts || '0', x: $('scene3d').dataset.eeX, "
             "y: $('scene3d').dataset.eeY})"))
         with open(shot, "wb") as f:
             f.write(base64.b64decode(devtools.call("Page.captureScreenshot", {"format": "png"})["data"]))
@@ -231,6 +232,10 @@ def main():
     # The end effector's point is between the fingers: the hand and fingers around it.
     check(at_hand >= 0.15, "no arm where the page put the end effector")
     check(in_sky == 0.0, "the sky's corner is not background")
+    # The cube rests on the table: its contacts are drawn (table-cube's table is a world geom).
+    print("contacts on the page:", numbers["contacts"], "| arrows drawn:", numbers["arrows"])
+    check(int(numbers["arrows"]) >= 1 and "crisp_cube-world" in numbers["contacts"],
+          "the cube's contacts with the table are not drawn")
     print("failures:", len(failures), "screenshot:", shot)
     return 1 if failures else 0
 
