@@ -26,6 +26,7 @@
 #include "recording_options.hpp"
 #include "stop_signals.hpp"
 #include "video_options.hpp"
+#include "view_options.hpp"
 
 namespace crisp::cli {
 namespace {
@@ -67,7 +68,9 @@ struct TeleopOptions {
   int priority = 80;
   bool no_status = false;
   session::RecordingOptions recording;  // --record-episodes: the follower (crisp-record(1))
-  VideoOptions video;                   // --video: a camera of the follower
+  std::string view;                     // --view [ADDRESS:]PORT: the follower (crisp-run(1))
+  bool view_control = false;
+  VideoOptions video;  // --video: a camera of the follower
 };
 
 // "fr3:sim" or "fr3:can:can0".
@@ -294,6 +297,7 @@ session::TeleopConfig teleopConfig(const TeleopOptions& o) {
   c.record_path = o.record;
   c.plot_path = o.plot;
   c.recording = o.recording;
+  if (!o.view.empty()) c.view = viewChoice(o.view, o.view_control);
   c.video = videoChoice(o.video);
   return c;
 }
@@ -311,6 +315,7 @@ int teleopCommand(const TeleopOptions& o) {
               << " reports neither an F/T wrench nor an external torque estimate: nothing will "
                  "be reflected to the leader\n";
   session::TeleopSession teleop(config);
+  if (config.view) std::cerr << "crisp teleop: view at " << teleop.viewUrl() << "\n";
 
   StopSignals signals;
   for (const std::string& problem : teleop.start())
@@ -363,6 +368,7 @@ int teleopCommand(const TeleopOptions& o) {
     std::cerr << "crisp teleop: warning: the recording lost " << s.record_drops << " rows\n";
   if (!report.plot_path.empty()) result["plot"] = report.plot_path;
   if (!report.recording.is_null()) result["recording"] = report.recording;
+  if (!report.view.is_null()) result["view"] = report.view;
   if (!report.video.is_null()) result["video"] = report.video;
   if (o.json) {
     printJson(result);
@@ -471,6 +477,7 @@ void addTeleopCommand(CLI::App& app, int& exit_code, const session::RecordingOpt
   command->add_option("--priority", options->priority,
                       "SCHED_FIFO priority with --realtime (1..99, default 80)");
   command->add_flag("--no-status", options->no_status, "No live status line on the terminal");
+  addViewOptions(*command, options->view, options->view_control);
   addVideoOptions(*command, options->video);
   if (recording != nullptr) {
     options->recording = *recording;

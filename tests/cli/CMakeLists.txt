@@ -102,6 +102,14 @@ target_compile_definitions(test_law_cli
 # gripper targets on stdin.
 crisp_add_binary_test(test_pick_and_place_cli test_pick_and_place_cli.cpp)
 
+# The live view through the binary without a browser: --view-control's validation, another
+# site's page refused, teleop --view, crisp view FILE's frames and its errors for bad files.
+# It renders the simulator's cameras (--camera): Mesa's leaks at exit, as for test_camera_cli.
+crisp_add_binary_test(test_view_cli test_view_cli.cpp ${CMAKE_SOURCE_DIR}/cli/src/child_process.cpp
+                      ${CRISP_RENDERING_TEST_ENVIRONMENT})
+target_include_directories(test_view_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli/src)
+target_link_libraries(test_view_cli PRIVATE crisp::core)
+
 # `crisp run --view` in headless Chromium (Debian's chromium): the page shows the run's ticks
 # and tracking error, and its screenshot the arm where its 3D view puts it. Release trees
 # only: the sanitizer trees' runs would test Chromium's patience, not crisp's code (the
@@ -110,6 +118,11 @@ if(NOT CRISP_SANITIZE)
   add_test(NAME ViewBrowser COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_view_browser.py
                                     $<TARGET_FILE:crisp> ${CMAKE_CURRENT_BINARY_DIR}/view_browser)
   set_tests_properties(ViewBrowser PROPERTIES LABELS unit TIMEOUT 180 COST 50)
+  # `crisp view FILE`: a log's and an episode's replay in the browser (ticks, slider, play).
+  add_test(NAME ViewReplayBrowser
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_view_replay_browser.py
+                   $<TARGET_FILE:crisp> ${CMAKE_CURRENT_BINARY_DIR}/view_replay_browser)
+  set_tests_properties(ViewReplayBrowser PROPERTIES LABELS unit TIMEOUT 240 COST 50)
 endif()
 
 # Cameras on the wire: `crisp run --dds --camera` read by a ROS 2-style subscriber, and

@@ -77,8 +77,12 @@ struct ViewServer::Impl {
   struct Page {
     std::uint64_t last_frame = 0;  // the frame number this page got last
     bool scene_sent = false;
+    std::size_t replay_sent = 0;     // of config.replay_messages
+    std::uint64_t image_number = 0;  // the camera images it has all of
+    std::size_t image_next = 0;      // the next camera of images.number to send
     bool ended = false;
-    std::string reply;     // an answer to its control message, not yet sent
+    std::string reply;  // an answer to its control message, not yet sent
+    bool reply_binary = false;
     std::string incoming;  // a message arriving in fragments
   };
   struct Timer {
@@ -109,9 +113,10 @@ struct ViewServer::Impl {
   loop::TickRecord record;
   std::vector<unsigned char> out;
   std::map<lws*, Page> pages;
+  ViewImages images;
 
   std::atomic<std::uint64_t> frames{0}, sent{0}, skipped{0}, refused{0}, applied{0},
-      control_refused{0};
+      control_refused{0}, images_sent{0};
   std::atomic<int> page_count{0};
 
   bool admit(lws* wsi) {
@@ -126,12 +131,13 @@ struct ViewServer::Impl {
     return false;
   }
 
-  // One message per writable callback (libwebsockets' rule); false: close the page.
-  bool send(lws* wsi, const std::string& text) {
+  // One message per writable callback (libwebsockets' rule); false: close the page. What the
+  // socket does not take at once libwebsockets keeps (this one message) and calls the page
+  // writable again only when it is gone.
+  bool send(lws* wsi, const std::string& text, lws_write_protocol kind = LWS_WRITE_TEXT) {
     out.resize(LWS_PRE + text.size());
     std::memcpy(out.data() + LWS_PRE, text.data(), text.size());
-    return lws_write(wsi, out.data() + LWS_PRE, text.size(), LWS_WRITE_TEXT) >=
-           static_cast<int>(text.size());
+    return lws_write(wsi, out.data() + LWS_PRE, text.size(), kind) >= static_cast<int>(text.size());
   }
 
   int writable(lws* wsi) {
@@ -143,12 +149,22 @@ struct ViewServer::Impl {
       ok = send(wsi, config.scene_json);
       page.scene_sent = true;
     } else if (!page.reply.empty()) {
-      ok = send(wsi, page.reply);
+      ok = send(wsi, page.reply, page.reply_binary ? LWS_WRITE_BINARY : LWS_WRITE_TEXT);
       page.reply.clear();
+    } else if (page.replay_sent < config.replay_messages.size()) {
+      ok = send(wsi, config.replay_messages[page.replay_sent++]);
     } else if (page.last_frame < frame_number) {
       ok = send(wsi, frame_text);
       page.last_frame = frame_number;
       ++sent;
+    } else if (page.image_number < images.number && !images.messages.empty() && !stopping) {
+      if (page.image_next >= images.messages.size()) page.image_next = 0;  // a newer set
+      ok = send(wsi, images.messages[page.image_next++], LWS_WRITE_BINARY);
+      ++images_sent;
+      if (page.image_next == images.messages.size()) {
+        page.image_number = images.number;
+        page.image_next = 0;
+      }
     } else if (stopping && !page.ended) {
       ok = send(wsi, "{\"type\":\"end\"}");
       page.ended = true;
@@ -170,9 +186,19 @@ struct ViewServer::Impl {
     if (page.incoming.size() + len <= kMaxIncoming)
       page.incoming.append(static_cast<const char*>(in), len);
     if (!lws_is_final_fragment(wsi) || lws_remaining_packet_payload(wsi) > 0) return;
+    std::string answer;
+    bool binary = false;
+    if (config.read_request && page.incoming.size() < kMaxIncoming &&
+        config.read_request(page.incoming, answer, binary)) {
+      page.incoming.clear();
+      page.reply = std::move(answer);
+      page.reply_binary = binary;
+      lws_callback_on_writable(wsi);
+      return;
+    }
     std::string refusal;
     if (!config.control) {
-      refusal = "the view is read only (crisp run --view-control lets the page change the run)";
+      refusal = "the view is read only (--view-control lets the page change the run)";
     } else if (page.incoming.size() >= kMaxIncoming) {
       refusal = "message too long";
     } else {
@@ -187,10 +213,14 @@ struct ViewServer::Impl {
     nlohmann::json reply = {{"type", "reply"}, {"ok", refusal.empty()}};
     if (!refusal.empty()) reply["error"] = refusal;
     page.reply = reply.dump();
+    page.reply_binary = false;
     lws_callback_on_writable(wsi);
   }
 
   void sample() {
+    if (config.images && config.images(images))
+      lws_callback_on_writable_all_protocol(context, &protocols[0]);
+    if (!state) return;  // a replay: its frames went out after the scene
     const std::uint64_t ticks = state(record);
     if (ticks == 0 || ticks == last_ticks) return;
     last_ticks = ticks;
@@ -198,6 +228,11 @@ struct ViewServer::Impl {
     for (const auto& [wsi, page] : pages)
       if (page.last_frame < frame_number) ++skipped;
     frame_text = frame.format(record, ticks);
+    if (config.frame_extra) {
+      frame_text.pop_back();  // the closing brace, after the extra fields
+      config.frame_extra(frame_text);
+      frame_text += '}';
+    }
     ++frame_number;
     ++frames;
     lws_callback_on_writable_all_protocol(context, &protocols[0]);
@@ -354,6 +389,7 @@ ViewStatistics ViewServer::statistics() const noexcept {
   v.frames = s.frames;
   v.sent = s.sent;
   v.skipped = s.skipped;
+  v.images_sent = s.images_sent;
   v.refused = s.refused;
   v.control_applied = s.applied;
   v.control_refused = s.control_refused;

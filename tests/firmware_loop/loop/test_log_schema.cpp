@@ -8,7 +8,9 @@
 #include <sstream>
 
 #include "crisp/log/log_schema.hpp"
+#include "crisp/loop/log_reader.hpp"
 #include "crisp/loop/log_writer.hpp"
+#include "temp_path.hpp"
 
 namespace crisp {
 namespace {
@@ -119,6 +121,50 @@ TEST(LogSchema, WriterPutsEveryValueInTheColumnNamedForIt) {
   EXPECT_EQ(std::count(arm_row.begin(), arm_row.end(), ','),
             static_cast<std::ptrdiff_t>(logColumnNames(kDof).size()) - 1);
   EXPECT_EQ(arm_row.substr(arm_row.size() - 6), ",93.5\n");
+}
+
+// What the writer writes, the reader (crisp view FILE) reads back: a log with the gripper's
+// columns and one without, each value in its field, the gripper flag kept only with them.
+TEST(LogSchema, TheReaderTakesBackWhatTheWriterWroteWithAndWithoutAGripper) {
+  for (const bool gripper : {false, true}) {
+    const std::string path = test::tempPath(gripper ? "hand_log.csv" : "arm_log.csv");
+    loop::SpscRing<loop::TickRecord> ring(8);
+    std::vector<loop::TickRecord> written(3);
+    {
+      loop::LogWriter writer(path, 7, gripper, ring);
+      for (int k = 0; k < 3; ++k) {
+        loop::TickRecord& r = written[k];
+        r.dof = 7;
+        r.tick = 10 + k;
+        r.t = 0.001 * r.tick;
+        for (int j = 0; j < 7; ++j) r.q[j] = 0.1 * j + k;
+        r.ee_position[2] = 0.5 + k;
+        r.flags = loop::kLoopFlagGripper;
+        r.gripper_opening = 0.04 - 0.01 * k;
+        r.gripper_target = 0.02;
+        r.gripper_force = 10.0 * k;
+        r.gripper_grasp = static_cast<std::uint32_t>(k + 1);
+        ASSERT_TRUE(ring.push(r));
+      }
+      writer.finish();
+    }
+    std::vector<loop::TickRecord> read;
+    const loop::LogSummary summary =
+        loop::readLog(path, [&](const loop::TickRecord& r) { read.push_back(r); });
+    EXPECT_EQ(summary.dof, 7);
+    EXPECT_EQ(summary.gripper, gripper);
+    ASSERT_EQ(read.size(), 3u);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(read[k].tick, written[k].tick);
+      EXPECT_DOUBLE_EQ(read[k].q[6], written[k].q[6]);
+      EXPECT_DOUBLE_EQ(read[k].ee_position[2], written[k].ee_position[2]);
+      EXPECT_EQ((read[k].flags & loop::kLoopFlagGripper) != 0, gripper);
+      EXPECT_DOUBLE_EQ(read[k].gripper_opening, gripper ? written[k].gripper_opening : 0.0);
+      EXPECT_DOUBLE_EQ(read[k].gripper_force, gripper ? written[k].gripper_force : 0.0);
+      EXPECT_EQ(read[k].gripper_grasp, gripper ? written[k].gripper_grasp : 0u);
+    }
+    std::remove(path.c_str());
+  }
 }
 
 }  // namespace

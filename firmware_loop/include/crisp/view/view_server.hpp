@@ -21,6 +21,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "crisp/loop/tick_record.hpp"
 #include "crisp/view/view_address.hpp"
@@ -36,9 +37,25 @@ class ViewError : public std::runtime_error {
 // Reads the newest state into the record; returns the number of ticks published so far
 // (ControlLoop::latestState).
 using StateSource = std::function<std::uint64_t(loop::TickRecord&)>;
+// A page's request for something to read, in any mode (a replay's camera images): returns
+// false when the message is not such a request, else writes the answer (binary or text) to
+// `reply`. Called on the view's thread.
+using ReadRequestHandler =
+    std::function<bool(const std::string& message, std::string& reply, bool& binary)>;
 // A page's control message (JSON text, --view-control): returns why it was refused, empty
 // when applied. Called on the view's thread.
 using ControlHandler = std::function<std::string(const std::string& message)>;
+
+// The newest images of the run's cameras (--camera), one binary message per camera (a
+// little-endian uint32 header length, the header's JSON {"camera", "name", "width", "height",
+// "t"}, then height x width x 3 bytes of RGB, rows from the top), and their number.
+struct ViewImages {
+  std::uint64_t number = 0;  // 0: none yet
+  std::vector<std::string> messages;
+};
+// Called on the view's thread at its frame rate: replaces `newest` when it has newer images
+// (true), else leaves it.
+using ImageSource = std::function<bool(ViewImages& newest)>;
 
 struct ViewConfig {
   ViewAddress address;
@@ -46,14 +63,25 @@ struct ViewConfig {
   std::string page_dir;    // index.html and its scripts
   std::string three_dir;   // three.min.js and examples/ (Debian: /usr/share/javascript/three)
   std::string scene_json;  // the first message to every page
-  ControlHandler control;  // null: read only (a page's requests are refused)
+  // Sent to every page after the scene, in order (a replay's frames: crisp view FILE). With
+  // no state source (null), pages get nothing else but the replies and the end.
+  std::vector<std::string> replay_messages;
+  // Adds fields to each state message (each with its leading comma), on the view's thread:
+  // what the loop's record does not hold (the simulator's contacts). Null: none.
+  std::function<void(std::string& fields)> frame_extra;
+  // The cameras' images, sent to each page as it can take them (a page that is not reading
+  // gets the newest later, never a queue). Null: no cameras.
+  ImageSource images;
+  ControlHandler control;           // null: read only (a page's requests are refused)
+  ReadRequestHandler read_request;  // null: none
 };
 
 struct ViewStatistics {
-  std::uint64_t frames = 0;   // states sampled and formatted
-  std::uint64_t sent = 0;     // frames written to pages
-  std::uint64_t skipped = 0;  // frames a page was not ready for (lost, never queued)
-  std::uint64_t refused = 0;  // WebSocket handshakes refused (origin, path)
+  std::uint64_t frames = 0;       // states sampled and formatted
+  std::uint64_t sent = 0;         // frames written to pages
+  std::uint64_t skipped = 0;      // frames a page was not ready for (lost, never queued)
+  std::uint64_t images_sent = 0;  // camera images written to pages
+  std::uint64_t refused = 0;      // WebSocket handshakes refused (origin, path)
   std::uint64_t control_applied = 0;
   std::uint64_t control_refused = 0;
   int pages = 0;  // connected now

@@ -14,6 +14,7 @@
 #include "crisp/loop/control_loop.hpp"
 #include "crisp/loop/realtime.hpp"
 #include "crisp/session/episode_recording.hpp"
+#include "crisp/session/live_view.hpp"
 #include "crisp/session/rig.hpp"
 #include "crisp/session/video_recording.hpp"
 #include "crisp/teleop/teleop_bridge.hpp"
@@ -59,6 +60,9 @@ struct TeleopConfig {
   std::string record_path;      // both arms per tick (CSV); empty: none
   std::string plot_path;        // an SVG of the follower's tracking; empty: none
   RecordingOptions recording;   // episodes of the follower
+  // --view: the follower in the live view, its target the leader's (read only, or with
+  // --view-control a page may stop both arms).
+  std::optional<ViewChoice> view;
   // --video: a camera of the follower.
   std::optional<VideoChoice> video;
 };
@@ -95,6 +99,7 @@ struct TeleopReport {
   nlohmann::json video;  // VideoRecording::finish(); null without --video
   bool video_failed = false;
   std::vector<std::string> realtime_problems;
+  nlohmann::json view;  // the live view's URL and counts; null without --view
 
   bool failed() const { return !faults.empty() || recording_failed || video_failed; }
 };
@@ -120,6 +125,8 @@ class TeleopSession {
   const loop::ControlLoop& leaderLoop() const;
   const loop::ControlLoop& followerLoop() const;
   const Transform& leaderStartPose() const;
+  // The live view's page (TeleopConfig::view), bound from the constructor on; empty: none.
+  std::string viewUrl() const;
 
  private:
   struct Parts;
