@@ -71,7 +71,7 @@ CLI::Option* addCameraOption(CLI::App& command, session::RecordingOptions& optio
       ->allow_extra_args(false);
 }
 
-void printRecordingSummary(const json& r) {
+void printRecordingSummary(const nlohmann::json& r) {
   fmt::print("  recording  {} episodes saved, {} discarded, {} lost, {} unsaved at exit -> {}\n",
              r["episodes_saved"].get<int>(), r["episodes_discarded"].get<int>(),
              r["episodes_lost"].size(), r["episodes_unsaved_at_exit"].get<int>(),
@@ -83,7 +83,7 @@ void printRecordingSummary(const json& r) {
              r["control_rows_written"].get<std::uint64_t>(),
              r["control_rows_lost"].get<std::uint64_t>());
   if (!r["wire_cameras"].is_array()) return;
-  for (const json& c : r["wire_cameras"])
+  for (const nlohmann::json& c : r["wire_cameras"])
     fmt::print(
         "             camera {} from {}: {} frames received, {} of {} samples stale (older "
         "than --max-image-delay), {} without a frame\n",
