@@ -64,9 +64,9 @@ LogSummary readLog(const std::string& path, const std::function<void(const TickR
           "{}:1: column {} is '{}', a crisp log of {} joints has '{}' there", path, i + 1,
           i < fields.size() ? std::string(fields[i]) : std::string("(none)"), dof, expected[i]));
   if (fields.size() != expected.size())
-    throw LogReadError(fmt::format(
-        "{}:1: {} columns, a crisp log of {} joints has {} (or {} with a gripper)", path,
-        fields.size(), dof, expected.size(), logColumnNames(dof, true).size()));
+    throw LogReadError(
+        fmt::format("{}:1: {} columns, a crisp log of {} joints has {} (or {} with a gripper)",
+                    path, fields.size(), dof, expected.size(), logColumnNames(dof, true).size()));
 
   const auto column = [dof](LogField field, int joint = 0) {
     return logColumnIndex(field, joint, dof);

@@ -354,7 +354,8 @@ TEST(ViewCli, ABadFileIsAnErrorNamingTheFileAndTheLineColumnOrDataset) {
   o = crispView(write("short.csv", header + "\n" + lines[1].substr(0, 40) + "\n"));
   EXPECT_EQ(o.exit_code, 1);
   EXPECT_NE(o.err.find("short.csv:2:"), std::string::npos) << o.err;
-  EXPECT_NE(o.err.find("fields, the header has 55 columns"), std::string::npos) << o.err;
+  // 55 columns of a seven-joint arm and the four of the FR3's hand.
+  EXPECT_NE(o.err.find("fields, the header has 59 columns"), std::string::npos) << o.err;
 
   std::string renamed = header;
   renamed.replace(renamed.find("tau_cmd3"), 8, "torque_3");
