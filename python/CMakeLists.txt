@@ -9,7 +9,7 @@ set(CRISP_PYTHON_PACKAGE ${CRISP_PYTHON_DIR}/crisp)
 # Robots are assembled by the composition layer (crisp_session), as for the crisp command.
 # NO_EXTRAS: no link-time optimisation (its serial link costs more than it gives here).
 pybind11_add_module(crisp_python MODULE NO_EXTRAS native/bindings.cpp native/sim_robot.cpp
-                    native/sim_camera_feed.cpp)
+                    native/sim_camera_feed.cpp native/wire_camera_feed.cpp)
 target_link_libraries(crisp_python PRIVATE crisp::session nlohmann_json::nlohmann_json)
 set_target_properties(crisp_python PROPERTIES OUTPUT_NAME _crisp
                                               LIBRARY_OUTPUT_DIRECTORY ${CRISP_PYTHON_PACKAGE})

@@ -13,7 +13,7 @@ spaces in numpy alone (spaces.py).
 """
 
 from . import camera, rotations, spaces
-from .camera import Camera, CameraNotReadyError
+from .camera import Camera, CameraNotReadyError, WireCamera
 from .envs import CartesianEnv, JointEnv
 from .gripper import GRASP_STATES, Gripper, GripperNotReadyError
 from .robot import ParameterError, Pose, Robot, RobotNotReadyError
@@ -21,4 +21,4 @@ from .sim import SimRobot, robot_info, start_sim
 
 __all__ = ["ParameterError", "Pose", "Robot", "RobotNotReadyError", "SimRobot", "start_sim", "robot_info",
            "Gripper", "GripperNotReadyError", "GRASP_STATES",
-           "CartesianEnv", "JointEnv", "spaces", "rotations", "Camera", "CameraNotReadyError"]
+           "CartesianEnv", "JointEnv", "spaces", "rotations", "Camera", "CameraNotReadyError", "WireCamera"]

@@ -140,10 +140,11 @@ class _RobotEnv(_EnvBase):
         self.image_timestamps = {}
         if image_size is not None and not chosen:
             raise ValueError("image_size needs cameras=[...] (the images it sizes)")
-        self._resize = {name: AreaResize(camera.resolution, image_size)
-                        for name, camera in chosen.items()} if image_size is not None else {}
+        # First the images: a wire camera's size may be its first frame's.
         for camera in chosen.values():
             camera.wait_until_ready(ready_timeout)
+        self._resize = {name: AreaResize(camera.resolution, image_size)
+                        for name, camera in chosen.items()} if image_size is not None else {}
 
     def _image_shape(self, name):
         """(H, W, 3) of camera name's observed images: image_size's, else the camera's."""

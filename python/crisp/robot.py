@@ -11,6 +11,7 @@ import numpy as np
 from . import _crisp
 from . import rotations
 from ._checks import positive, unit_quaternion, vector
+from .camera import WireCamera, wire_camera_specs
 from .gripper import Gripper
 
 
@@ -156,12 +157,14 @@ class Robot:
     pose when a target is silent for 0.5 s) keeps them. The state properties hold the
     newest values received; they raise RuntimeError before the robot has answered. A robot
     with a gripper has it as robot.gripper (crisp.Gripper); else robot.gripper is None.
-    robot.cameras: {name: crisp.Camera}, the robot's cameras a client reads (a SimRobot's
-    connect() gives its simulated ones; empty otherwise).
+    robot.cameras: {name: crisp.Camera}, the robot's cameras a client reads: the ROS 2
+    camera drivers' streams given as cameras=... (a SimRobot's connect() gives its simulated
+    ones; empty otherwise).
     """
 
     def __init__(self, namespace="", domain=0, *, interface="", repeat_rate=50.0,
-                 home_config=None, joint_limits=None, robot=None, topics=None):
+                 home_config=None, joint_limits=None, robot=None, topics=None, cameras=None,
+                 camera_fps=None):
         """namespace, domain: as given to `crisp run --dds`. interface: empty for loopback
         only (the default of crisp run), else the network interface. topics: the robot
         preset's target topic names where its topics.* keys rename them, e.g.
@@ -169,11 +172,33 @@ class Robot:
         target_stiffness; a name starting with '/' is absolute). home_config: the joint
         configuration home() goes to (default: the robot's preset if `robot` names one, else
         the configuration seen when the client first connected). joint_limits: (lower, upper)
-        arrays, known from `robot` (e.g. "fr3") if given."""
+        arrays, known from `robot` (e.g. "fr3") if given.
+
+        cameras: camera drivers on DDS (same domain, namespace and interface), as
+        "NAME[:WIDTHxHEIGHT][=TOPIC]" strings, e.g. ["wrist", "front:224x224"]: each read
+        from TOPIC (sensor_msgs/Image; default camera/NAME/color/image_rect_raw under the
+        namespace, as the RealSense driver and `crisp run --dds --camera NAME` publish it)
+        and TOPIC/compressed (sensor_msgs/CompressedImage, JPEG or PNG), best effort, by one
+        thread that keeps each camera's newest frame, resized to WIDTHxHEIGHT if given (else
+        the first frame's size): robot.cameras[NAME], a crisp.WireCamera, whose timestamp is
+        the header stamp (on robot.time's clock). A wrong spec raises ValueError naming it.
+        camera_fps: the cameras' frame rate (a number, or {name: fps}) where known; else
+        each camera's fps is measured from its arrivals."""
         self.namespace = str(namespace)
         self.domain = int(domain)
         if repeat_rate < 0 or not np.isfinite(repeat_rate):
             raise ValueError(f"repeat_rate must be >= 0 Hz (0: no repeats), got {repeat_rate!r}")
+        # The cameras' specs first: a wrong one is refused before anything connects.
+        specs = wire_camera_specs(cameras)
+        if isinstance(camera_fps, dict):
+            unknown = sorted(set(camera_fps) - {spec[0] for spec in specs})
+            if unknown:
+                raise ValueError(f"camera_fps: no camera {unknown[0]!r} in cameras= (its "
+                                 f"cameras: {', '.join(s[0] for s in specs) or 'none'})")
+        fps = {}
+        for name, *_ in specs:
+            given = camera_fps.get(name) if isinstance(camera_fps, dict) else camera_fps
+            fps[name] = None if given is None else positive(given, f"camera_fps of {name}")
         self._info = _crisp.robot_info(robot) if robot is not None else None
         self._client = _crisp.Client(self.namespace, self.domain, str(interface),
                                      float(repeat_rate), dict(topics or {}))
@@ -190,8 +215,14 @@ class Robot:
         self._target_pose = None
         self._target_joint = None
         self._gripper = None
-        self.cameras = {}
         self._closed = False
+        self._camera_feed = None
+        self.cameras = {}
+        if specs:
+            self._camera_feed = _crisp.WireCameras(self.namespace, self.domain, str(interface),
+                                                   specs)
+            self.cameras = {name: WireCamera(name, self._camera_feed, i, fps[name])
+                            for i, (name, *_) in enumerate(specs)}
 
     # --- connection -------------------------------------------------------------------
 
@@ -234,6 +265,8 @@ class Robot:
         if not self._closed:
             if self._gripper is not None:
                 self._gripper.shutdown()
+            if self._camera_feed is not None:
+                self._camera_feed.stop()
             self._client.close()
             self._closed = True
 

@@ -68,7 +68,8 @@ class SimRobot:
         native = self._native
         self.cameras = {
             c["name"]: Camera(c["name"], (c["width"], c["height"]), c["fps"],
-                              lambda i=i: native.camera_frame(i))
+                              lambda i=i: native.camera_frame(i),
+                              clock=lambda: native.time)
             for i, c in enumerate(native.cameras)}
         self._native.start()
 

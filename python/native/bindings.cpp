@@ -16,10 +16,12 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <tuple>
 
 #include "crisp/dds/robot_client.hpp"
 #include "sim_camera_feed.hpp"
 #include "sim_robot.hpp"
+#include "wire_camera_feed.hpp"
 
 namespace py = pybind11;
 
@@ -550,6 +552,58 @@ PYBIND11_MODULE(_crisp, m) {
           py::arg("camera"),
           "(image (H, W, 3) uint8, loop time of the state shown, frame count), or None before "
           "the loop's first tick; renders when the newest frame is 1/fps old");
+
+  py::class_<WireCameraFeed>(m, "WireCameras")
+      .def(py::init([](const std::string& ns, int domain, const std::string& interface,
+                       const std::vector<std::tuple<std::string, std::string, int, int>>& specs) {
+             dds::DdsConfig config;
+             config.ns = ns;
+             config.domain = domain;
+             config.interface = interface;
+             dds::validateConfig(config);  // std::invalid_argument: ValueError
+             std::vector<WireCameraSpec> cameras;
+             for (const auto& [name, topic, width, height] : specs)
+               cameras.push_back({name, topic, width, height});
+             py::gil_scoped_release release;
+             return std::make_unique<WireCameraFeed>(config, cameras);
+           }),
+           py::arg("namespace"), py::arg("domain"), py::arg("interface"), py::arg("cameras"),
+           "Subscribes to each (name, topic, width, height) (0 x 0: the first frame's size) on "
+           "TOPIC (sensor_msgs/Image) and TOPIC/compressed (sensor_msgs/CompressedImage)")
+      .def("stop", &WireCameraFeed::stop, Release())
+      .def(
+          "frame",
+          [](const WireCameraFeed& feed, std::size_t camera) -> py::object {
+            if (camera >= feed.size()) throw py::index_error("no camera " + std::to_string(camera));
+            WireFrame frame;
+            {
+              py::gil_scoped_release release;
+              if (!feed.latest(camera, frame)) return py::none();
+            }
+            py::array_t<std::uint8_t> image({frame.height, frame.width, 3});
+            std::memcpy(image.mutable_data(), frame.rgb.data(), frame.rgb.size());
+            return py::make_tuple(image, frame.stamp, frame.frame);
+          },
+          py::arg("camera"),
+          "(image (H, W, 3) uint8, header stamp (s, CLOCK_REALTIME), frames received), or None "
+          "before the first frame")
+      .def(
+          "status",
+          [](const WireCameraFeed& feed, std::size_t camera) {
+            if (camera >= feed.size()) throw py::index_error("no camera " + std::to_string(camera));
+            const WireCameraStatus s = feed.status(camera);
+            py::dict d;
+            d["topic"] = s.topic;
+            d["compressed_topic"] = s.compressed_topic;
+            d["width"] = s.width;
+            d["height"] = s.height;
+            d["fps"] = s.fps;
+            d["received"] = s.received;
+            d["invalid"] = s.invalid;
+            d["invalid_reason"] = s.invalid_reason;
+            return d;
+          },
+          py::arg("camera"));
 
   m.def(
       "robot_info",
