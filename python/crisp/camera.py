@@ -114,7 +114,8 @@ class Camera:
 class WireCamera(Camera):
     """A ROS 2 camera driver's stream on DDS (a crisp.Robot's cameras=...): the newest
     sensor_msgs/Image on its topic (or CompressedImage, JPEG or PNG, on TOPIC/compressed),
-    decoded to RGB and resized to the size asked for, else kept at the first frame's size.
+    decoded to RGB and resized to the size asked for, else kept at the first frame's size
+    (the topic that delivers first is read; the other, the same stream, is then ignored).
     timestamp is the message's header stamp (s, CLOCK_REALTIME as robot.time; the arrival
     time when the stamp is zero or not on this computer's clock). fps: the one given, else
     measured from the last 30 arrivals (0 before two frames). resolution is known once a
@@ -144,7 +145,8 @@ class WireCamera(Camera):
         if status["width"] == 0:
             raise CameraNotReadyError(f"camera {self.name!r}: its size is the first frame's, and "
                                       f"none came yet on {status['topic']} "
-                                      f"(wait_until_ready() first, or give NAME:WIDTHxHEIGHT)")
+                                      f"(wait_until_ready() first, or give "
+                                      f"{self.name}:WIDTHxHEIGHT)")
         return (status["width"], status["height"])
 
     @property

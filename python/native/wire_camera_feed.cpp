@@ -41,6 +41,9 @@ struct Camera {
   WireFrame newest;
   WireCameraStatus status;
   std::deque<std::int64_t> arrivals;  // the last kRateWindow arrival times (ns)
+  // The topic read (0 Image, 1 CompressedImage): the first to deliver. A driver publishing
+  // both sends the same stream twice, which would count each frame twice.
+  int source = -1;
 };
 
 }  // namespace
@@ -55,12 +58,14 @@ struct WireCameraFeed::Impl {
 
   explicit Impl(const dds::DdsConfig& network) : participant(network) {}
   void run();
-  void store(Camera& camera, const dds::Stamp& stamp, const std::string& problem);
+  void store(Camera& camera, int source, const dds::Stamp& stamp, const std::string& problem);
 };
 
-void WireCameraFeed::Impl::store(Camera& c, const dds::Stamp& stamp, const std::string& problem) {
+void WireCameraFeed::Impl::store(Camera& c, int source, const dds::Stamp& stamp,
+                                 const std::string& problem) {
   const std::int64_t arrived = realtimeNs();
   std::lock_guard<std::mutex> lock(mutex);
+  if (c.source != -1 && c.source != source) return;
   if (!problem.empty()) {
     if (c.status.invalid++ == 0)
       fmt::print(stderr, "crisp: camera {}: an image on {} is not read: {}\n", c.spec.name,
@@ -68,6 +73,7 @@ void WireCameraFeed::Impl::store(Camera& c, const dds::Stamp& stamp, const std::
     c.status.invalid_reason = problem;
     return;
   }
+  c.source = source;
   if (c.status.width == 0) {  // the first image gives the size when none was asked for
     c.status.width = decoded.width;
     c.status.height = decoded.height;
@@ -103,10 +109,10 @@ void WireCameraFeed::Impl::run() {
     dds_waitset_wait(waitset, nullptr, 0, kWaitNs);
     for (Camera& c : cameras) {
       c.image->takeEach([&](const dds::ImageMsg& m) {
-        store(c, {m.header.stamp.sec, m.header.stamp.nanosec}, dds::decodeImage(m, decoded));
+        store(c, 0, {m.header.stamp.sec, m.header.stamp.nanosec}, dds::decodeImage(m, decoded));
       });
       c.compressed->takeEach([&](const dds::CompressedImageMsg& m) {
-        store(c, {m.header.stamp.sec, m.header.stamp.nanosec},
+        store(c, 1, {m.header.stamp.sec, m.header.stamp.nanosec},
               dds::decodeCompressedImage(m, decoded));
       });
     }
