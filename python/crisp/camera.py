@@ -64,7 +64,9 @@ class Camera:
 
     def image_age(self, now=None):
         """How old the newest image is (s): `now` (default: the camera's clock, the one its
-        timestamps are on) minus its timestamp; inf before the first image."""
+        timestamps are on: a wire camera's is time.time(), as a ROS node's clock; give
+        now=robot.time for the age relative to the robot's newest state) minus its
+        timestamp; inf before the first image."""
         frame = self._read()
         if frame is None:
             return float("inf")
