@@ -25,6 +25,7 @@
 #include "crisp/dds/ros_values.hpp"
 #include "crisp/dds/topic_survey.hpp"
 #include "crisp/sanitizer_build.hpp"
+#include "shell_command.hpp"
 
 namespace crisp::dds {
 namespace {
@@ -502,22 +503,38 @@ TEST(DdsRun, ATargetPublisherWhoseQosCannotMatchIsReported) {
   EXPECT_EQ(pose["incompatible_qos_policy"], "reliability") << pose.dump();
 }
 
+// The smallest address-space limit (kB, in steps of 10 MB) under which `crisp run` without
+// DDS runs: what the binary and its libraries map (FFmpeg's alone add about 200 MB), measured
+// rather than written down, so that the test follows the libraries a build links.
+std::uint64_t addressSpaceToRunWithoutDds() {
+  for (std::uint64_t kb = 50000; kb <= 2000000; kb += 10000) {
+    const test::CommandResult run =
+        test::runShell("ulimit -v " + std::to_string(kb) + "; exec " + std::string(CRISP_BINARY) +
+                       " run --robot fr3 --fast --duration 0.05 >/dev/null 2>&1");
+    if (run.exit_code == 0) return kb;
+  }
+  return 0;
+}
+
 // Cyclone DDS aborts (exit 134) when its threads' stacks do not fit under an address-space
 // limit; crisp checks the room first and refuses with a clear error (exit 1). The limit here
-// lets crisp run without DDS (about 80 MB) but not Cyclone's threads (measured: abort at
-// 110 MB).
+// lets crisp run without DDS but not Cyclone's threads (measured when the binary mapped 80 MB:
+// abort at 110 MB, so 10 MB above what crisp needs without DDS is far short of Cyclone's).
 TEST(DdsRun, AnAddressSpaceLimitTooSmallForCycloneIsAClearErrorNotAnAbort) {
   if (CRISP_ADDRESS_SANITIZER || CRISP_THREAD_SANITIZER)
     GTEST_SKIP() << "a sanitizer's shadow memory does not fit under ulimit -v";
+  const std::uint64_t without_dds = addressSpaceToRunWithoutDds();
+  ASSERT_GT(without_dds, 0u) << "crisp run did not start under any limit up to 2 GB";
+  const std::string limit = std::to_string(without_dds + 10000);
   const DdsConfig config = isolatedConfig(8, "limited");
   const std::string err = temporaryFile("crisp_dds_limited");
-  std::string command = "ulimit -v 100000; exec";
+  std::string command = "ulimit -v " + limit + "; exec";
   for (const std::string& a : runArguments(config, 1.0)) command += " '" + a + "'";
   cli::ChildProcess run({"/bin/sh", "-c", command + " 2>" + err});
   EXPECT_EQ(run.wait(), 1) << run.out();
   const std::string text = readFile(err);
   std::filesystem::remove(err);
-  EXPECT_NE(text.find("--dds: the address-space limit (ulimit -v 100000 kB) leaves"),
+  EXPECT_NE(text.find("--dds: the address-space limit (ulimit -v " + limit + " kB) leaves"),
             std::string::npos)
       << text;
   EXPECT_NE(text.find("Cyclone DDS needs about"), std::string::npos) << text;
