@@ -116,9 +116,11 @@ TEST(TeleopCli, FollowerTracksTheLeaderAt30HzAndAtEveryTick) {
   EXPECT_GT(at30["operator"]["hand_force_max_n"].get<double>(), 1.0);
 }
 
-// Teleoperated pick and place on the table-cube scene: the operator goes down to the
-// follower's cube, triggers, lifts, carries and releases. The follower's hand closes on the
-// cube and holds it with the continuous grasp force through the carry.
+// Teleoperated pick and place on the table-cube scene: the operator comes over the
+// follower's cube, goes down, triggers, waits for the grasp, lifts, carries and releases at
+// 7 s. The follower's hand closes on the cube and holds it with the continuous grasp force
+// through the carry: about 4.9 s at any stream rate (the run is deterministic: the two
+// simulations take their ticks in turn).
 TEST(TeleopCli, TheFollowerPicksTheCubeTheOperatorReachesFor) {
   const std::string path = tempPath("crisp_teleop_pick");
   const nlohmann::json j = teleop(
@@ -126,7 +128,7 @@ TEST(TeleopCli, TheFollowerPicksTheCubeTheOperatorReachesFor) {
   EXPECT_TRUE(j["faults"].empty());
   const nlohmann::json& g = j["gripper"];
   EXPECT_GE(g["follower_grasp_force_max_n"].get<double>(), 60.0);  // 70 N continuous
-  EXPECT_GE(g["follower_held_s"].get<double>(), 1.5);              // lifted and carried
+  EXPECT_GE(g["follower_held_s"].get<double>(), 4.0);              // lifted and carried
   // The recording's follower gripper columns say the same, row by row (leader ticks).
   const auto record = readRecord(path);
   const std::vector<double>& grasp = record.at("follower_gripper_grasp");
@@ -141,7 +143,9 @@ TEST(TeleopCli, TheFollowerPicksTheCubeTheOperatorReachesFor) {
     if (grasp[k] != 3.0) continue;  // control::GraspState kHeld
     ++held;
     EXPECT_GT(opening[k], 0.045) << k;  // the 5 cm cube between the fingers
-    EXPECT_LT(target[k], opening[k]) << k;
+    // Closing, or opening by less than the gripper's hold_gap (2 mm): a release starts once
+    // the target has passed the fingers by more.
+    EXPECT_LT(target[k], opening[k] + 0.002) << k;
   }
   EXPECT_NEAR(static_cast<double>(held) * 1e-3, g["follower_held_s"].get<double>(), 0.05);
   EXPECT_NEAR(force_max, g["follower_grasp_force_max_n"].get<double>(), 1.0);

@@ -7,6 +7,10 @@ CoupledBackend::CoupledBackend(loop::Backend& inner, TickHook* hook, Lockstep* l
     : inner_(inner), hook_(hook), lockstep_(lockstep), participant_(participant) {}
 
 loop::BackendStatus CoupledBackend::read(loop::BackendState& state) noexcept {
+  // The loop's first read is start()'s, on the caller's thread; each one after it begins a
+  // tick, and the tick before it is wholly done by then (its state published).
+  if (lockstep_ != nullptr && reads_ > 0) lockstep_->takeTurn(participant_, reads_ - 1);
+  ++reads_;
   const loop::BackendStatus status = inner_.read(state);
   if (hook_ != nullptr) hook_->afterRead(state, status);
   return status;
@@ -14,9 +18,7 @@ loop::BackendStatus CoupledBackend::read(loop::BackendState& state) noexcept {
 
 loop::BackendStatus CoupledBackend::write(const VectorX& tau) noexcept {
   if (hook_ != nullptr) hook_->beforeWrite(tau);
-  const loop::BackendStatus status = inner_.write(tau);
-  if (lockstep_ != nullptr) lockstep_->arrive(participant_);
-  return status;
+  return inner_.write(tau);
 }
 
 void CoupledBackend::stop() noexcept {

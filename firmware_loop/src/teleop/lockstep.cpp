@@ -8,12 +8,15 @@ Lockstep::Lockstep() {
   for (auto& present : present_) present.store(true);
 }
 
-void Lockstep::arrive(int participant) noexcept {
-  const std::uint64_t mine = ticks_done_[participant].fetch_add(1, std::memory_order_acq_rel) + 1;
+void Lockstep::takeTurn(int participant, std::uint64_t tick) noexcept {
+  ticks_done_[participant].store(tick, std::memory_order_release);
   for (int other = 0; other < kParticipants; ++other) {
     if (other == participant) continue;
+    // Those before this one in the turn order go first in every tick; those after it have
+    // had their turn of the tick before.
+    const std::uint64_t needed = other < participant ? tick + 1 : tick;
     while (present_[other].load(std::memory_order_acquire) &&
-           ticks_done_[other].load(std::memory_order_acquire) < mine)
+           ticks_done_[other].load(std::memory_order_acquire) < needed)
       std::this_thread::yield();  // free-running simulation only: no deadline to miss
   }
 }

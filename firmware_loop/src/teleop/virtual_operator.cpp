@@ -16,11 +16,25 @@ double smoothstep(double x) noexcept {
   return x * x * (3.0 - 2.0 * x);
 }
 
-// The pick-and-place cycle as offsets from the start: down to pick, lift, carry sideways,
-// down to place, lift, carry back (units of the configured size).
-constexpr double kPickPlace[][3] = {{0, 0, 0},  {0, 0, -1}, {0, 0, 0}, {0, 2, 0},
-                                    {0, 2, -1}, {0, 2, 0},  {0, 0, 0}};
-constexpr int kPickPlaceSegments = 6;
+// The pick-and-place cycle as waypoints, one segment apart: over the pick point, down to it,
+// stay while the hand closes, lift, carry sideways, down to place, stay while it opens,
+// lift, carry back. Each is {over, across, down}: the fraction of the way over the pick
+// point (the cube's offset from the start, horizontally; none without a cube), the sideways
+// carry (units of the size, along y) and the depth (the cube's, or the size).
+// A person's hand comes over an object before going down to it (fingers that come down on
+// its side land on its top), and stays still while the gripper moves (a lift that starts
+// before the grasp is firm takes the object along or not depending on a few milliseconds).
+// The follower's fingers follow the leader's, streamed, and a grasp is firm once its force
+// has built up, about 1.5 s after the trigger: two segments (2 s by default) stay.
+struct PickPlaceWaypoint {
+  double over, across, down;
+};
+constexpr PickPlaceWaypoint kPickPlace[] = {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}, {1, 0, 1},
+                                            {1, 0, 1}, {1, 0, 0}, {1, 2, 0}, {1, 2, 1},
+                                            {1, 2, 1}, {1, 2, 1}, {1, 2, 0}, {0, 0, 0}};
+constexpr int kPickPlaceSegments = 11;
+constexpr double kCloseAtSegment = 2.0;  // at the bottom of the descent to pick
+constexpr double kOpenAtSegment = 7.0;   // at the bottom of the descent to place
 
 }  // namespace
 
@@ -62,19 +76,18 @@ Vector3d VirtualOperator::handPosition(double t) const noexcept {
              ease * config_.size * Vector3d(std::cos(omega * t) - 1.0, std::sin(omega * t), 0.0);
     case OperatorPath::kPickPlace: {
       const double segment_time = config_.period / 4.0;
-      const double cycle = std::fmod(t, segment_time * kPickPlaceSegments);
-      const int k = std::min(static_cast<int>(cycle / segment_time), kPickPlaceSegments - 1);
-      const double s = 0.5 - 0.5 * std::cos(std::numbers::pi * (cycle / segment_time - k));
-      Vector3d offset;
-      for (int i = 0; i < 3; ++i)
-        offset[i] = kPickPlace[k][i] + s * (kPickPlace[k + 1][i] - kPickPlace[k][i]);
-      if (!config_.has_pick_offset) return p0 + config_.size * offset;
-      // Down (offset z = -1) goes to the pick point's depth; the first descent moves over it
-      // horizontally too, the last segment back.
-      const Vector3d& pick = config_.pick_offset;
-      const double over = k == 0 ? s : (k == kPickPlaceSegments - 1 ? 1.0 - s : 1.0);
-      return p0 + Vector3d(pick.x() * over, pick.y() * over + config_.size * offset.y(),
-                           -pick.z() * offset.z());
+      const double cycle = std::fmod(t, segment_time * kPickPlaceSegments) / segment_time;
+      const int k = std::min(static_cast<int>(cycle), kPickPlaceSegments - 1);
+      const double s = 0.5 - 0.5 * std::cos(std::numbers::pi * (cycle - k));
+      const PickPlaceWaypoint& from = kPickPlace[k];
+      const PickPlaceWaypoint& to = kPickPlace[k + 1];
+      const double over = from.over + s * (to.over - from.over);
+      const double across = from.across + s * (to.across - from.across);
+      const double down = from.down + s * (to.down - from.down);
+      const Vector3d pick =
+          config_.has_pick_offset ? config_.pick_offset : Vector3d(0.0, 0.0, -config_.size);
+      return p0 +
+             Vector3d(pick.x() * over, pick.y() * over + config_.size * across, pick.z() * down);
     }
     case OperatorPath::kPress:
       return p0 + smoothstep(t / 1.5) * config_.press_depth * config_.press_direction.normalized();
@@ -86,9 +99,9 @@ double VirtualOperator::gripperValue(double t) const noexcept {
   if (config_.path != OperatorPath::kPickPlace) return 1.0;
   const double segment_time = config_.period / 4.0;
   const double cycle = std::fmod(t, segment_time * kPickPlaceSegments) / segment_time;
-  // Closing takes a few tenths of a second: it starts while the hand still settles at the
-  // bottom (the last fifth of the descent moves it 1 % of the way), before the lift.
-  return cycle >= 0.8 && cycle < 3.8 ? 0.0 : 1.0;
+  // Closed from the bottom of the pick to the bottom of the place; either takes the gripper
+  // a few tenths of a second, well within the segment the hand stays there.
+  return cycle >= kCloseAtSegment && cycle < kOpenAtSegment ? 0.0 : 1.0;
 }
 
 const Vector6& VirtualOperator::wrench(double t, const Transform& ee, double dt) noexcept {

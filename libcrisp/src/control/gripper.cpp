@@ -92,8 +92,7 @@ double GripperControl::update(double x, double v, double dt) noexcept {
   const double acceleration = blocked ? std::max(p_.acceleration, speed / 0.01) : p_.acceleration;
   const double cruise = std::min(speed, std::sqrt(2.0 * acceleration * std::abs(distance)));
   const double wanted = distance > 0.0 ? cruise : -cruise;
-  reference_rate_ +=
-      clampTo(wanted - reference_rate_, -acceleration * dt, acceleration * dt);
+  reference_rate_ += clampTo(wanted - reference_rate_, -acceleration * dt, acceleration * dt);
   reference_ += reference_rate_ * dt;
   if ((goal - reference_) * distance <= 0.0) {  // arrived (or passed it): stop there
     reference_ = goal;
@@ -114,6 +113,9 @@ double GripperControl::update(double x, double v, double dt) noexcept {
   const bool pushing_all_it_may = force_ >= 0.95 * force_limit_ || reference_ == target_;
   switch (grasp_) {
     case GraspState::kHeld:
+      // An object that settles into the fingers (a cube turning square to them, a soft one
+      // giving) narrows the opening slowly, the fingers stopped: still held, from there.
+      if (stopped) held_opening_ = std::min(held_opening_, x);
       if (x < held_opening_ - p_.lost_drop) {
         grasp_ = GraspState::kLost;
       } else if (opening_past_fingers) {
@@ -136,16 +138,15 @@ double GripperControl::update(double x, double v, double dt) noexcept {
     return force_;
   }
   stalled_s_ = 0.0;
-  grasp_ = stopped && std::abs(x - target_) <= p_.hold_gap ? GraspState::kReached
-                                                            : GraspState::kMoving;
+  grasp_ =
+      stopped && std::abs(x - target_) <= p_.hold_gap ? GraspState::kReached : GraspState::kMoving;
   return force_;
 }
 
 const char* gripperParametersProblem(const GripperParameters& p) noexcept {
   for (double v : {p.opening_min, p.opening_max, p.max_speed, p.default_speed, p.acceleration,
-                   p.squeeze_rate,
-                   p.force_continuous, p.force_peak, p.peak_time_s, p.kp, p.kd, p.stall_speed,
-                   p.stall_time_s, p.hold_gap, p.lost_drop}) {
+                   p.squeeze_rate, p.force_continuous, p.force_peak, p.peak_time_s, p.kp, p.kd,
+                   p.stall_speed, p.stall_time_s, p.hold_gap, p.lost_drop}) {
     if (!std::isfinite(v)) return "every gripper value must be a finite number";
   }
   if (!(p.opening_min >= 0.0 && p.opening_max > p.opening_min))

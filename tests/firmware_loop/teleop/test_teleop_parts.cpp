@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <thread>
+#include <vector>
 
 #include "crisp/algorithms/lie.hpp"
 #include "crisp/teleop/lockstep.hpp"
@@ -72,8 +73,9 @@ TEST(VirtualOperator, PathsStartAtTheStartAndTheHandPullsTowardThePath) {
   EXPECT_THROW(parseOperatorPath("zigzag"), std::invalid_argument);
 }
 
-// With a cube in the follower's scene the hand goes down to it, closes the trigger there,
-// carries it 2 size along y, opens at the bottom of the second descent, and comes back.
+// With a cube in the follower's scene the hand comes over it, goes down to it, stays there
+// while the trigger closes, carries it 2 size along y, stays at the bottom of the second
+// descent while the trigger opens, and comes back: 11 segments of a quarter period.
 TEST(VirtualOperator, PickPlaceGoesDownToThePickPointAndTriggersThere) {
   const Transform start = pose({0.3, 0.0, 0.5}, {0, 0, 0});
   OperatorConfig config;
@@ -82,21 +84,35 @@ TEST(VirtualOperator, PickPlaceGoesDownToThePickPointAndTriggersThere) {
   config.pick_offset = Vector3d(0.02, -0.01, -0.09);
   config.period = 4.0;  // 1 s a segment
   const VirtualOperator op(config, start);
-  EXPECT_LT((op.handPosition(1.0) - (start.translation + config.pick_offset)).norm(), 1e-12);
-  EXPECT_LT((op.handPosition(2.0) - (start.translation + Vector3d(0.02, -0.01, 0.0))).norm(),
-            1e-12);
-  EXPECT_LT((op.handPosition(4.0) -
-             (start.translation + config.pick_offset + Vector3d(0, 2 * config.size, 0)))
-                .norm(),
-            1e-12);
-  EXPECT_LT((op.handPosition(6.0) - start.translation).norm(), 1e-12);
+  const Vector3d above_pick = start.translation + Vector3d(0.02, -0.01, 0.0);
+  const Vector3d pick = start.translation + config.pick_offset;
+  const Vector3d place = pick + Vector3d(0, 2 * config.size, 0);
+  // Over the cube first, at the start's height: the descent is vertical.
+  EXPECT_LT((op.handPosition(1.0) - above_pick).norm(), 1e-12);
+  for (double t = 1.0; t <= 2.0; t += 0.01) {
+    EXPECT_NEAR(op.handPosition(t).x(), above_pick.x(), 1e-12) << t;
+    EXPECT_NEAR(op.handPosition(t).y(), above_pick.y(), 1e-12) << t;
+  }
+  for (double t : {2.0, 3.0, 4.0})  // still at the bottom while the hand closes
+    EXPECT_LT((op.handPosition(t) - pick).norm(), 1e-12) << t;
+  EXPECT_LT((op.handPosition(5.0) - above_pick).norm(), 1e-12);
+  for (double t : {7.0, 8.0, 9.0})  // still at the bottom while it opens
+    EXPECT_LT((op.handPosition(t) - place).norm(), 1e-12) << t;
+  EXPECT_LT((op.handPosition(11.0) - start.translation).norm(), 1e-12);
   // Continuous: no step between samples 1 ms apart.
-  for (double t = 0.0; t < 6.0; t += 0.001)
+  for (double t = 0.0; t < 11.0; t += 0.001)
     ASSERT_LT((op.handPosition(t + 0.001) - op.handPosition(t)).norm(), 1e-3) << t;
-  EXPECT_EQ(op.gripperValue(0.5), 1.0);
-  EXPECT_EQ(op.gripperValue(0.9), 0.0);  // closing near the bottom of the first descent
-  EXPECT_EQ(op.gripperValue(3.5), 0.0);
-  EXPECT_EQ(op.gripperValue(3.9), 1.0);  // opened near the bottom of the second
+  EXPECT_EQ(op.gripperValue(1.99), 1.0);
+  EXPECT_EQ(op.gripperValue(2.0), 0.0);  // closing once at the bottom of the first descent
+  EXPECT_EQ(op.gripperValue(6.99), 0.0);
+  EXPECT_EQ(op.gripperValue(7.0), 1.0);   // opened once at the bottom of the second
+  EXPECT_EQ(op.gripperValue(13.5), 0.0);  // and again in the next cycle
+  // Without a cube: down by the size, and no horizontal move to a pick point.
+  OperatorConfig bare = config;
+  bare.has_pick_offset = false;
+  const VirtualOperator plain(bare, start);
+  EXPECT_LT((plain.handPosition(3.0) - (start.translation - Vector3d(0, 0, bare.size))).norm(),
+            1e-12);
   OperatorConfig circle;
   EXPECT_EQ(VirtualOperator(circle, start).gripperValue(1.0), 1.0);
 }
@@ -125,30 +141,37 @@ TEST(VirtualOperator, DampingOpposesVelocity) {
   EXPECT_NEAR(w[0], -10.0, 1e-9);
 }
 
-TEST(Lockstep, NeitherParticipantGetsMoreThanOneTickAheadAndLeavingReleases) {
+// Tick by tick in turn: 0's tick k, 1's tick k, 0's tick k + 1, ... Never both inside a
+// tick at once, and the participant left alone after the other leaves runs on.
+TEST(Lockstep, TicksRunInTurnOneAtATimeAndLeavingReleases) {
   Lockstep lockstep;
-  std::atomic<int> ticks[2] = {0, 0};
-  std::atomic<int> worst_lead{0};
-  const int kTicks = 2000;
+  constexpr int kTicks = 2000;
+  std::vector<int> order(2 * kTicks, -1);  // who ran the n-th turn (only one writer at a time)
+  std::atomic<int> turns{0}, inside{0}, overlaps{0};
   auto participant = [&](int me, int count) {
     for (int k = 0; k < count; ++k) {
-      // While both are present (the second leaves after kTicks / 2).
-      const int lead = k < kTicks / 2 ? ticks[me].load() - ticks[1 - me].load() : 0;
-      int seen = worst_lead.load();
-      while (lead > seen && !worst_lead.compare_exchange_weak(seen, lead)) {
-      }
-      ticks[me].fetch_add(1);
-      lockstep.arrive(me);
+      lockstep.takeTurn(me, static_cast<std::uint64_t>(k));
+      if (inside.fetch_add(1) != 0) overlaps.fetch_add(1);
+      order[static_cast<std::size_t>(turns.load())] = me * kTicks * 2 + k;
+      turns.fetch_add(1);
+      std::this_thread::yield();  // give the other every chance to barge in
+      inside.fetch_sub(1);
     }
     lockstep.leave(me);
   };
-  // The second participant stops early; the first must still finish.
+  // The second participant stops halfway; the first must still finish.
+  std::thread b(participant, 1, kTicks / 2);  // started first, as the follower is
   std::thread a(participant, 0, kTicks);
-  std::thread b(participant, 1, kTicks / 2);
   a.join();
   b.join();
-  EXPECT_EQ(ticks[0].load(), kTicks);
-  EXPECT_LE(worst_lead.load(), 1);
+  EXPECT_EQ(overlaps.load(), 0);
+  ASSERT_EQ(turns.load(), kTicks + kTicks / 2);
+  for (int k = 0; k < kTicks / 2; ++k) {
+    ASSERT_EQ(order[static_cast<std::size_t>(2 * k)], k) << "turn " << 2 * k;
+    ASSERT_EQ(order[static_cast<std::size_t>(2 * k + 1)], kTicks * 2 + k) << "turn " << 2 * k + 1;
+  }
+  for (int k = kTicks / 2; k < kTicks; ++k)
+    ASSERT_EQ(order[static_cast<std::size_t>(kTicks / 2 + k)], k);
 }
 
 }  // namespace

@@ -131,6 +131,28 @@ TEST(Gripper, AnObjectSlippingOutIsLost) {
   EXPECT_EQ(rig.control.grasp(), GraspState::kMoving);
 }
 
+// A yawed cube squeezed square to the fingers, or a soft object giving: the opening narrows
+// by more than lost_drop, but slowly (2 mm/s, the fingers stopped): still held, and the
+// object then slipping out from the narrower opening is lost all the same.
+TEST(Gripper, AnObjectSettlingIntoTheFingersStaysHeld) {
+  Rig rig(0.08);
+  rig.plant.object = true;
+  rig.plant.object_width = 0.061;
+  rig.control.command({0.0, 0.0, 70.0});
+  rig.run(1.5);
+  ASSERT_EQ(rig.control.grasp(), GraspState::kHeld);
+  for (int i = 0; i < 5500; ++i) {  // 11 mm in 5.5 s
+    rig.plant.object_width -= 0.002 * kDt;
+    rig.run(kDt);
+    ASSERT_EQ(rig.control.grasp(), GraspState::kHeld) << "tick " << i;
+  }
+  EXPECT_NEAR(rig.plant.x, 0.05, 0.5e-3);
+  EXPECT_NEAR(rig.control.force(), 70.0, 0.5);
+  rig.plant.object = false;
+  rig.run(0.2);
+  EXPECT_EQ(rig.control.grasp(), GraspState::kLost);
+}
+
 TEST(Gripper, ClosingOnNothingReachesClosedNotHeld) {
   Rig rig(0.08);
   rig.control.command({0.0, 0.0, 40.0});

@@ -2,7 +2,8 @@
 // A backend seen through teleoperation: the robot's own backend, with a hook that runs on
 // the loop thread after every read and before every write (the virtual operator, the
 // leader-to-follower stream, the follower's contact tap), and optionally a lockstep that
-// keeps two free-running simulations at the same tick.
+// runs two free-running simulations tick by tick in turn.
+#include <cstdint>
 #include <string>
 
 #include "crisp/loop/backend.hpp"
@@ -42,6 +43,7 @@ class CoupledBackend final : public loop::Backend {
   TickHook* hook_;
   Lockstep* lockstep_;
   int participant_;
+  std::uint64_t reads_ = 0;
 };
 
 }  // namespace crisp::teleop

@@ -14,7 +14,8 @@
 // a closing target with the force at its limit (or with nothing left for the position loop
 // to give: r at the target); held, r moves to x - F_limit / kp, so the fingers squeeze with
 // exactly F_limit, the grasp force. Lost when, held, the opening collapses (falls by
-// lost_drop below where it was held: the object slipped out or broke).
+// lost_drop, the fingers moving, below where they last stood still: the object slipped out
+// or broke); an object settling into the fingers, slower than stall_speed, stays held.
 #include <cstdint>
 
 namespace crisp::control {
@@ -25,7 +26,7 @@ struct GripperParameters {
   double opening_max = 0.08;  // m, fully open
   double max_speed = 0.1;     // m/s of the opening: no command moves faster
   double default_speed = 0.1;
-  double acceleration = 1.0;       // m/s^2 of the reference (0.1 m/s in 0.1 s)
+  double acceleration = 1.0;  // m/s^2 of the reference (0.1 m/s in 0.1 s)
   // N/s: how fast the force builds up against a blocked finger (the reference then moves at
   // squeeze_rate / kp if that is faster than the speed): 140 N in 0.14 s.
   double squeeze_rate = 1000.0;
@@ -38,7 +39,7 @@ struct GripperParameters {
   double stall_speed = 0.005;  // m/s: slower than this the fingers have stopped
   double stall_time_s = 0.03;  // stopped this long short of the target with the force at
   double hold_gap = 0.002;     // the limit (within 5 %), and farther than hold_gap: held
-  double lost_drop = 0.005;    // m: held, the opening falls this much: lost
+  double lost_drop = 0.005;    // m: held, the opening falls this much, moving: lost
 };
 
 // A command, in the gripper's own unit (m). speed <= 0: default_speed; force <= 0:
