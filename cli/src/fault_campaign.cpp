@@ -4,6 +4,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -347,11 +348,14 @@ std::vector<FaultCase> faultCampaign(const session::RobotDescription& robot, con
   {
     // Late by less than five deadlines: MIT replies carry no sequence number, so a late
     // reply passes for the answer to a newer command and the bus runs on states 2 to 3
-    // ticks old; it stops only when five ticks in a row happen to get nothing (seen after
-    // 120 to 210 ticks). A known limit, see crisp-run(1), FAULTS.
+    // ticks old; it stops only when five ticks in a row happen to get nothing, which the
+    // wall clock's jitter decides (seen after 190 to 630 ticks, median 260, in 16 runs). A
+    // known limit, see crisp-run(1), FAULTS. The run is long enough for the slow tail.
     FaultCase c = canCase("can_reply_slightly_late", "every reply 50 ms late (deadline 20 ms)",
                           can_robot, {"--can-emulate-delay", "0.05", "--can-emulate-after", "0.5"});
-    c.expected = safeState(1500, "backend_timeout", "no usable reply for 5 ticks in a row");
+    const auto duration = std::find(c.run_arguments.begin(), c.run_arguments.end(), "--duration");
+    *(duration + 1) = "4";
+    c.expected = safeState(3500, "backend_timeout", "no usable reply for 5 ticks in a row");
     c.expected.exit_code = 1;
     c.expected.counters = {{"can_late", 1}};
     cases.push_back(c);

@@ -52,6 +52,15 @@ TEST(FaultCampaign, EveryCaseAsExpected) {
   const test::CommandResult run = test::runShell(kBench + "--json 2>/dev/null");
   EXPECT_EQ(run.exit_code, 0) << run.out;
   const nlohmann::json j = nlohmann::json::parse(run.out);
+  // First, one short line per case that went otherwise (a CI log may show little more).
+  std::string otherwise;
+  for (const nlohmann::json& c : j["cases"]) {
+    if (c["passed"].get<bool>()) continue;
+    const nlohmann::json& o = c["observed"];
+    otherwise += c["name"].get<std::string>() + ": " + o["description"].dump() + ", error " +
+                 o["error"].dump() + ", mismatches " + c["mismatches"].dump() + "; ";
+  }
+  EXPECT_EQ(otherwise, "");
   EXPECT_TRUE(j["all_as_expected"].get<bool>());
   ASSERT_EQ(j["cases"].size(), kExpected.size());
   for (const nlohmann::json& c : j["cases"]) {
