@@ -47,7 +47,11 @@ class WireCameras(unittest.TestCase):
 
         self.assertEqual(wrist.resolution, (64, 48))
         self.assertEqual(small.resolution, (32, 24))
-        image, stamp, frames = wrist.latest()
+        # Past the first frames: the renderer compiles its shaders for the first one, which
+        # under a sanitizer build arrives a second or more after the tick it shows.
+        first = wrist.latest()
+        second = wrist.wait_for_frame_after(first[1] + 1e-6, timeout=10.0)
+        image, stamp, frames = wrist.wait_for_frame_after(second[1] + 1e-6, timeout=10.0)
         self.assertEqual(image.shape, (48, 64, 3))
         self.assertEqual(image.dtype, np.uint8)
         self.assertGreater(int(image.max()), 0, "the wrist camera's picture is black")
