@@ -2,10 +2,12 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 namespace crisp::dds {
 
@@ -15,16 +17,92 @@ std::string thisInstance() {
   return "crisp run on host " + std::string(host) + ", pid " + std::to_string(getpid());
 }
 
+namespace {
+
+bool sameGuid(const dds_guid_t& a, const dds_guid_t& b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+// What discovery has shown so far of the others: their participants (SPDP comes first) and
+// the participants whose endpoints have come (SEDP, which on a loaded machine can take a
+// while longer).
+struct Discovered {
+  std::vector<dds_guid_t> participants;
+  std::vector<dds_guid_t> with_endpoints;
+
+  static bool contains(const std::vector<dds_guid_t>& keys, const dds_guid_t& key) {
+    return std::any_of(keys.begin(), keys.end(),
+                       [&](const dds_guid_t& k) { return sameGuid(k, key); });
+  }
+  void add(std::vector<dds_guid_t>& keys, const dds_guid_t& key) {
+    if (!contains(keys, key)) keys.push_back(key);
+  }
+  bool awaitingEndpoints() const {
+    return std::any_of(participants.begin(), participants.end(),
+                       [&](const dds_guid_t& k) { return !contains(with_endpoints, k); });
+  }
+};
+
+void takeParticipants(dds_entity_t reader, const dds_guid_t& self, Discovered& discovered) {
+  constexpr int kBatch = 32;
+  void* samples[kBatch] = {};
+  dds_sample_info_t infos[kBatch];
+  const dds_return_t got = dds_take(reader, samples, infos, kBatch, kBatch);
+  for (int i = 0; i < got; ++i) {
+    const auto* p = static_cast<const dds_builtintopic_participant_t*>(samples[i]);
+    if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
+    if (!sameGuid(p->key, self)) discovered.add(discovered.participants, p->key);
+  }
+  if (got > 0) dds_return_loan(reader, samples, got);
+}
+
+// A client that only reads has subscriptions and no publications.
+void takeSubscriptions(dds_entity_t reader, Discovered& discovered) {
+  constexpr int kBatch = 32;
+  void* samples[kBatch] = {};
+  dds_sample_info_t infos[kBatch];
+  const dds_return_t got = dds_take(reader, samples, infos, kBatch, kBatch);
+  for (int i = 0; i < got; ++i) {
+    if (!infos[i].valid_data) continue;
+    const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+    discovered.add(discovered.with_endpoints, e->participant_key);
+  }
+  if (got > 0) dds_return_loan(reader, samples, got);
+}
+
+}  // namespace
+
 std::optional<OtherPublisher> findOtherPublisher(const Participant& participant,
                                                  const std::string& dds_topic, double wait_s) {
+  // A participant seen whose endpoints have not come yet may be a robot: the look goes on for
+  // them up to this much longer.
+  constexpr double kEndpointsWaitS = 3.0;
   dds_guid_t self{};
   dds_get_guid(participant.entity(), &self);
   const dds_entity_t publications =
       dds_create_reader(participant.entity(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
   if (publications < 0) throw std::runtime_error("DDS discovery reader: " + ddsError(publications));
+  const dds_entity_t participants =
+      dds_create_reader(participant.entity(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr);
+  if (participants < 0) {
+    dds_delete(publications);
+    throw std::runtime_error("DDS discovery reader: " + ddsError(participants));
+  }
+  const dds_entity_t subscriptions =
+      dds_create_reader(participant.entity(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr);
+  if (subscriptions < 0) {
+    dds_delete(participants);
+    dds_delete(publications);
+    throw std::runtime_error("DDS discovery reader: " + ddsError(subscriptions));
+  }
+  Discovered discovered;
   std::optional<OtherPublisher> found;
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
+  const auto start = std::chrono::steady_clock::now();
+  const auto end = start + std::chrono::duration<double>(wait_s);
+  const auto latest = end + std::chrono::duration<double>(kEndpointsWaitS);
   while (!found) {
+    takeParticipants(participants, self, discovered);
+    takeSubscriptions(subscriptions, discovered);
     constexpr int kBatch = 32;
     void* samples[kBatch] = {};
     dds_sample_info_t infos[kBatch];
@@ -32,7 +110,8 @@ std::optional<OtherPublisher> findOtherPublisher(const Participant& participant,
     for (int i = 0; i < got && !found; ++i) {
       const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
       if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
-      if (std::memcmp(&e->participant_key, &self, sizeof self) == 0) continue;
+      if (sameGuid(e->participant_key, self)) continue;
+      discovered.add(discovered.with_endpoints, e->participant_key);
       if (e->topic_name == nullptr || dds_topic != e->topic_name) continue;
       OtherPublisher other;
       void* data = nullptr;
@@ -45,9 +124,13 @@ std::optional<OtherPublisher> findOtherPublisher(const Participant& participant,
       found = other;
     }
     if (got > 0) dds_return_loan(publications, samples, got);
-    if (found || std::chrono::steady_clock::now() >= end) break;
+    if (found) break;
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= latest || (now >= end && !discovered.awaitingEndpoints())) break;
     if (got < kBatch) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+  dds_delete(subscriptions);
+  dds_delete(participants);
   dds_delete(publications);
   return found;
 }

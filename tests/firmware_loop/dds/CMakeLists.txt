@@ -6,6 +6,10 @@ if(TARGET crisp_dds)
 
   crisp_add_test(test_dds_validation test_dds_validation.cpp)
   target_link_libraries(test_dds_validation PRIVATE crisp::dds)
+
+  # One robot per domain and namespace: the look for another robot's joint_states writer.
+  crisp_add_test(test_robot_instance test_robot_instance.cpp)
+  target_link_libraries(test_robot_instance PRIVATE crisp::dds)
 endif()
 
 # The gripper's topics: a loop with the analytic finger plant, its bridge and a client made
