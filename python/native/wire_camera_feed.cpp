@@ -15,6 +15,7 @@
 #include "crisp/dds/endpoint.hpp"
 #include "crisp/dds/image_decoding.hpp"
 #include "crisp/dds/participant.hpp"
+#include "crisp/dds/reader_waitset.hpp"
 
 namespace crisp::python {
 namespace {
@@ -97,16 +98,10 @@ void WireCameraFeed::Impl::store(Camera& c, int source, const dds::Stamp& stamp,
 
 void WireCameraFeed::Impl::run() {
   pthread_setname_np(pthread_self(), "crisp-pycam");
-  const dds_entity_t waitset = dds_create_waitset(participant.entity());
-  std::vector<dds_entity_t> conditions;
-  for (Camera& c : cameras)
-    for (dds_entity_t reader : {c.image->entity(), c.compressed->entity()}) {
-      const dds_entity_t condition = dds_create_readcondition(reader, DDS_ANY_STATE);
-      dds_waitset_attach(waitset, condition, condition);
-      conditions.push_back(condition);
-    }
+  dds::ReaderWaitset waitset(participant);
+  for (Camera& c : cameras) waitset.attach({c.image->entity(), c.compressed->entity()});
   while (!stop_requested.load(std::memory_order_acquire)) {
-    dds_waitset_wait(waitset, nullptr, 0, kWaitNs);
+    waitset.wait(kWaitNs);
     for (Camera& c : cameras) {
       c.image->takeEach([&](const dds::ImageMsg& m) {
         store(c, 0, {m.header.stamp.sec, m.header.stamp.nanosec}, dds::decodeImage(m, decoded));
@@ -117,8 +112,6 @@ void WireCameraFeed::Impl::run() {
       });
     }
   }
-  for (dds_entity_t condition : conditions) dds_delete(condition);
-  dds_delete(waitset);
 }
 
 WireCameraFeed::WireCameraFeed(const dds::DdsConfig& network,

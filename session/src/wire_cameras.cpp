@@ -20,6 +20,7 @@
 #include "crisp/dds/endpoint.hpp"
 #include "crisp/dds/image_decoding.hpp"
 #include "crisp/dds/participant.hpp"
+#include "crisp/dds/reader_waitset.hpp"
 #include "crisp/dds/tick_grid.hpp"
 
 namespace crisp::session {
@@ -137,18 +138,12 @@ void WireCameras::Impl::store(Camera& c, const dds::Stamp& stamp, const std::str
 
 void WireCameras::Impl::run() {
   pthread_setname_np(pthread_self(), "crisp-wirecam");
-  const dds_entity_t waitset = dds_create_waitset(participant.entity());
-  std::vector<dds_entity_t> conditions;
-  for (Camera& c : cameras)
-    for (dds_entity_t reader : {c.image->entity(), c.compressed->entity()}) {
-      const dds_entity_t condition = dds_create_readcondition(reader, DDS_ANY_STATE);
-      dds_waitset_attach(waitset, condition, condition);
-      conditions.push_back(condition);
-    }
+  dds::ReaderWaitset waitset(participant);
+  for (Camera& c : cameras) waitset.attach({c.image->entity(), c.compressed->entity()});
   loop::TickRecord record;
   std::uint64_t seen = 0;
   while (!stop_requested.load(std::memory_order_acquire)) {
-    dds_waitset_wait(waitset, nullptr, 0, kPollNs);
+    waitset.wait(kPollNs);
     const std::uint64_t count = loop.latestState(record);
     if (count != 0 && count != seen) {
       seen = count;
@@ -166,8 +161,6 @@ void WireCameras::Impl::run() {
       });
     }
   }
-  for (dds_entity_t condition : conditions) dds_delete(condition);
-  dds_delete(waitset);
 }
 
 std::optional<std::int64_t> WireCameras::Impl::sampleTime(const loop::TickRecord& sample) const {

@@ -9,6 +9,8 @@
 #include <thread>
 #include <vector>
 
+#include "discovery_samples.hpp"
+
 namespace crisp::dds {
 
 std::string thisInstance() {
@@ -43,33 +45,6 @@ struct Discovered {
   }
 };
 
-void takeParticipants(dds_entity_t reader, const dds_guid_t& self, Discovered& discovered) {
-  constexpr int kBatch = 32;
-  void* samples[kBatch] = {};
-  dds_sample_info_t infos[kBatch];
-  const dds_return_t got = dds_take(reader, samples, infos, kBatch, kBatch);
-  for (int i = 0; i < got; ++i) {
-    const auto* p = static_cast<const dds_builtintopic_participant_t*>(samples[i]);
-    if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
-    if (!sameGuid(p->key, self)) discovered.add(discovered.participants, p->key);
-  }
-  if (got > 0) dds_return_loan(reader, samples, got);
-}
-
-// A client that only reads has subscriptions and no publications.
-void takeSubscriptions(dds_entity_t reader, Discovered& discovered) {
-  constexpr int kBatch = 32;
-  void* samples[kBatch] = {};
-  dds_sample_info_t infos[kBatch];
-  const dds_return_t got = dds_take(reader, samples, infos, kBatch, kBatch);
-  for (int i = 0; i < got; ++i) {
-    if (!infos[i].valid_data) continue;
-    const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
-    discovered.add(discovered.with_endpoints, e->participant_key);
-  }
-  if (got > 0) dds_return_loan(reader, samples, got);
-}
-
 }  // namespace
 
 std::optional<OtherPublisher> findOtherPublisher(const Participant& participant,
@@ -101,33 +76,37 @@ std::optional<OtherPublisher> findOtherPublisher(const Participant& participant,
   const auto end = start + std::chrono::duration<double>(wait_s);
   const auto latest = end + std::chrono::duration<double>(kEndpointsWaitS);
   while (!found) {
-    takeParticipants(participants, self, discovered);
-    takeSubscriptions(subscriptions, discovered);
-    constexpr int kBatch = 32;
-    void* samples[kBatch] = {};
-    dds_sample_info_t infos[kBatch];
-    const dds_return_t got = dds_take(publications, samples, infos, kBatch, kBatch);
-    for (int i = 0; i < got && !found; ++i) {
-      const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
-      if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
-      if (sameGuid(e->participant_key, self)) continue;
-      discovered.add(discovered.with_endpoints, e->participant_key);
-      if (e->topic_name == nullptr || dds_topic != e->topic_name) continue;
-      OtherPublisher other;
-      void* data = nullptr;
-      size_t size = 0;
-      if (e->qos != nullptr && dds_qget_userdata(e->qos, &data, &size) && data != nullptr &&
-          size > 0)
-        other.who.assign(static_cast<const char*>(data), size);
-      dds_free(data);
-      if (other.who.empty()) other.who = "a publisher that does not say who it is (not crisp run)";
-      found = other;
-    }
-    if (got > 0) dds_return_loan(publications, samples, got);
+    detail::takeDiscoverySamples<dds_builtintopic_participant_t>(
+        participants, [&](const dds_builtintopic_participant_t& p, const dds_sample_info_t& info) {
+          if (info.valid_data && info.instance_state == DDS_IST_ALIVE && !sameGuid(p.key, self))
+            discovered.add(discovered.participants, p.key);
+        });
+    // A client that only reads has subscriptions and no publications.
+    detail::takeDiscoverySamples<dds_builtintopic_endpoint_t>(
+        subscriptions, [&](const dds_builtintopic_endpoint_t& e, const dds_sample_info_t& info) {
+          if (info.valid_data) discovered.add(discovered.with_endpoints, e.participant_key);
+        });
+    detail::takeDiscoverySamples<dds_builtintopic_endpoint_t>(
+        publications, [&](const dds_builtintopic_endpoint_t& e, const dds_sample_info_t& info) {
+          if (found || !info.valid_data || info.instance_state != DDS_IST_ALIVE) return;
+          if (sameGuid(e.participant_key, self)) return;
+          discovered.add(discovered.with_endpoints, e.participant_key);
+          if (e.topic_name == nullptr || dds_topic != e.topic_name) return;
+          OtherPublisher other;
+          void* data = nullptr;
+          size_t size = 0;
+          if (e.qos != nullptr && dds_qget_userdata(e.qos, &data, &size) && data != nullptr &&
+              size > 0)
+            other.who.assign(static_cast<const char*>(data), size);
+          dds_free(data);
+          if (other.who.empty())
+            other.who = "a publisher that does not say who it is (not crisp run)";
+          found = other;
+        });
     if (found) break;
     const auto now = std::chrono::steady_clock::now();
     if (now >= latest || (now >= end && !discovered.awaitingEndpoints())) break;
-    if (got < kBatch) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   dds_delete(subscriptions);
   dds_delete(participants);

@@ -9,6 +9,7 @@
 
 #include "crisp/dds/endpoint.hpp"
 #include "crisp/dds/participant.hpp"
+#include "discovery_samples.hpp"
 
 namespace crisp::dds {
 namespace {
@@ -77,26 +78,16 @@ bool isReliable(const dds_qos_t* qos) {
 // out this participant's own endpoints.
 void takeEndpoints(dds_entity_t reader, bool publisher, const dds_guid_t& self,
                    std::map<dds_instance_handle_t, Endpoint>& endpoints) {
-  constexpr int kBatch = 64;
-  for (;;) {
-    void* samples[kBatch] = {};
-    dds_sample_info_t infos[kBatch];
-    const dds_return_t got = dds_take(reader, samples, infos, kBatch, kBatch);
-    if (got <= 0) return;
-    for (int i = 0; i < got; ++i) {
-      const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
-      if (infos[i].valid_data && infos[i].instance_state == DDS_IST_ALIVE) {
-        if (std::memcmp(&e->participant_key, &self, sizeof self) == 0) continue;
-        endpoints[infos[i].instance_handle] = {e->topic_name ? e->topic_name : "",
-                                               e->type_name ? e->type_name : "", publisher,
-                                               isReliable(e->qos)};
-      } else if (infos[i].instance_state != DDS_IST_ALIVE) {
-        endpoints.erase(infos[i].instance_handle);
-      }
-    }
-    dds_return_loan(reader, samples, got);
-    if (got < kBatch) return;
-  }
+  detail::takeDiscoverySamples<dds_builtintopic_endpoint_t>(
+      reader, [&](const dds_builtintopic_endpoint_t& e, const dds_sample_info_t& info) {
+        if (info.instance_state != DDS_IST_ALIVE) {
+          endpoints.erase(info.instance_handle);
+        } else if (info.valid_data && std::memcmp(&e.participant_key, &self, sizeof self) != 0) {
+          endpoints[info.instance_handle] = {e.topic_name ? e.topic_name : "",
+                                             e.type_name ? e.type_name : "", publisher,
+                                             isReliable(e.qos)};
+        }
+      });
 }
 
 }  // namespace
